@@ -44,6 +44,9 @@ pub enum Command {
     Sweep(crate::sweep::cli::SweepArgs),
     /// Check a sweep's shard files and write its report.
     Merge(crate::sweep::cli::MergeArgs),
+    /// Fit transmission parameters to published or measured figures
+    /// (docs/calibrate.md).
+    Calibrate(crate::calibrate::CalibrateArgs),
     /// Print a JSON Schema: design files and every report.
     Schema {
         /// Which document.

@@ -279,7 +279,7 @@ pub struct ContinuousDone {
 pub fn run(loaded: &LoadedContinuous) -> ContinuousDone {
     let options = SimOptions {
         trace_rate_hz: Some(loaded.design.trace_rate_hz),
-        ..SimOptions::default()
+        ..SimOptions::for_transmission(&loaded.transmission)
     };
     let outcome = hmcvt_sim::simulate_continuous(&loaded.transmission, &loaded.run(), &options)
         .map_err(|e| e.to_string());

@@ -35,7 +35,7 @@ pub fn shift_of(loaded: &Loaded, plan: &RunPlan) -> Shift {
 /// Simulator options for a design: the defaults, the design's horizon and
 /// solver settings, and a trace when asked for.
 pub fn options_of(loaded: &Loaded, trace_rate_hz: Option<f64>) -> SimOptions {
-    let mut o = SimOptions::default();
+    let mut o = SimOptions::for_transmission(&loaded.transmission);
     if let Some(h) = loaded.design.horizon_after_last_command_s {
         o.horizon_s = h;
     }

@@ -10,6 +10,7 @@
 
 pub mod analyze;
 pub mod array_cmd;
+pub mod calibrate;
 pub mod cli;
 pub mod continuous_design;
 pub mod continuous_table;
@@ -98,6 +99,7 @@ pub fn execute(command: &Command) -> anyhow::Result<String> {
         Command::Plan(args) => sweep::plan_command(args),
         Command::Sweep(args) => sweep::sweep_command(args),
         Command::Merge(args) => sweep::merge_command(args),
+        Command::Calibrate(args) => calibrate::command(args),
     }
 }
 

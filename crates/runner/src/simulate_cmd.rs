@@ -159,7 +159,7 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<String> {
     }
     let options = SimOptions {
         trace_rate_hz: wants_trace.then_some(a.trace_rate_hz),
-        ..SimOptions::default()
+        ..SimOptions::for_transmission(&t)
     };
     let outcome = hmcvt_sim::simulate_with(&t, &shift, &options).map_err(|e| match e {
         // The input was checked above; what the simulator still rejects

@@ -93,6 +93,14 @@ impl Model {
                 "an inertia must be > 0",
             )?);
         }
+        if let Some(span) = t.measurement.as_ref().and_then(|m| m.impact_span_s) {
+            check(
+                || "measurement: impact_span_s".to_string(),
+                span,
+                |v| (1e-3..=1.0).contains(&v),
+                "an impact span must be within 0.001–1 s",
+            )?;
+        }
         for (k, v) in &t.gear_ratios {
             check(
                 || format!("gear ratio {k}"),

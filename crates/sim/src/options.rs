@@ -1,6 +1,7 @@
 //! Settings of a run: solver tolerances, sampling, stopping.
 
 use crate::integrate::Tolerances;
+use crate::transmission::Transmission;
 use serde::{Deserialize, Serialize};
 
 /// Step-size control (see [`crate::integrate::Tolerances`]).
@@ -97,5 +98,17 @@ impl Default for SimOptions {
             settle_dwell_s: 0.3,
             trace_rate_hz: None,
         }
+    }
+}
+
+impl SimOptions {
+    /// The defaults with the measuring definitions `t` carries
+    /// ([`crate::transmission::Measurement`]) applied.
+    pub fn for_transmission(t: &Transmission) -> Self {
+        let mut o = Self::default();
+        if let Some(span) = t.measurement.as_ref().and_then(|m| m.impact_span_s) {
+            o.impact_span_s = span;
+        }
+        o
     }
 }

@@ -57,6 +57,56 @@ pub struct Transmission {
     /// The study's clutch groups (for its 37 clutch conditions).
     #[serde(default)]
     pub clutch_groups: Vec<ClutchGroup>,
+    /// How the indices are measured on this transmission, where it differs
+    /// from the simulator's defaults (a calibrated model carries the
+    /// definition it was fitted with).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measurement: Option<Measurement>,
+    /// Where the values come from when a calibration wrote this file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<Provenance>,
+}
+
+/// The measuring definitions that go with a transmission (see
+/// [`crate::indices`]); each one left out keeps the simulator's default.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Measurement {
+    /// Span h of the impact (jerk) difference, s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub impact_span_s: Option<f64>,
+}
+
+/// What a calibration (`hmcvt calibrate`) did to a transmission.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Provenance {
+    /// The calibration file, as named on the command line.
+    pub calibration: String,
+    /// FNV-1a hash (hex) of the calibration file's bytes.
+    pub calibration_hash: String,
+    /// The base transmission's name.
+    pub base: String,
+    /// Loss of the base and of this transmission on the calibration's targets.
+    pub loss_before: f64,
+    /// Loss after calibration.
+    pub loss_after: f64,
+    /// Objective evaluations the optimizer made.
+    pub evaluations: usize,
+    /// Every identified parameter: its path, the base value and this file's.
+    pub parameters: Vec<ProvenanceParameter>,
+}
+
+/// One identified parameter of a [`Provenance`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProvenanceParameter {
+    /// Path into the transmission (`load.vehicle.mass_kg`).
+    pub path: String,
+    /// The base transmission's value (the first one for a `[*]` path).
+    pub before: f64,
+    /// The calibrated value (for `scale` parameters: the factor).
+    pub after: f64,
 }
 
 /// A rigid rotating body.

@@ -1,0 +1,378 @@
+//! Calibration files (`designs/calibration/*.json`): the base transmission,
+//! the parameters to identify, the targets and held-out validation designs,
+//! the loss weights, the budget and the optimizer's settings. The format is
+//! documented in `docs/calibrate.md`; `hmcvt schema calibration-file` prints
+//! its JSON Schema.
+
+use std::path::Path;
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use super::loss::LossWeights;
+use super::params::{ParameterSpec, Resolved, Scale};
+use crate::design::{self, Loaded, TransmissionRef};
+use crate::error::input;
+use crate::json_input::{is_file_name, num, one_line};
+
+/// A calibration file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CalibrationFile {
+    /// Short name (letters, digits, `-`, `_`), used for the output folder.
+    pub name: String,
+    /// What is calibrated to what, and why.
+    #[serde(default)]
+    pub description: String,
+    /// The base transmission: the embedded reference (default) or a file
+    /// relative to the calibration file. Every target runs on it.
+    #[serde(default)]
+    pub transmission: TransmissionRef,
+    /// The parameters to identify.
+    pub parameters: Vec<ParameterSpec>,
+    /// The designs whose figures the loss compares with.
+    pub targets: Vec<TargetSpec>,
+    /// Designs evaluated before and after, never used in the fit (held out).
+    #[serde(default)]
+    pub validation: Vec<TargetSpec>,
+    /// Weights of the loss terms.
+    #[serde(default)]
+    pub loss: LossWeights,
+    /// When to stop.
+    #[serde(default)]
+    pub budget: Budget,
+    /// Optimizer settings.
+    #[serde(default)]
+    pub optimizer: OptimizerSpec,
+}
+
+/// A design and the figures to fit it to.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TargetSpec {
+    /// The design file, relative to the calibration file. Its `published`
+    /// figures (responses, K/R, schemes, run figures, sequence, best run)
+    /// are the target.
+    pub design: String,
+    /// Measured responses instead of the design's published ones: a response
+    /// CSV (as `hmcvt analyze` reads) relative to the calibration file, one
+    /// row per run, columns named as the design's indices.
+    #[serde(default)]
+    pub responses_file: Option<String>,
+    /// Weight of this design in the loss.
+    #[serde(default = "one")]
+    pub weight: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// The optimizer's budget.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Budget {
+    /// Most objective evaluations (each simulates every target design).
+    #[serde(default = "evaluations")]
+    pub evaluations: usize,
+    /// Most wall-clock seconds; checked between generations, so a run cut
+    /// by time is reproducible only through its checkpoint.
+    #[serde(default)]
+    pub time_s: Option<f64>,
+}
+
+fn evaluations() -> usize {
+    1000
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Self {
+            evaluations: evaluations(),
+            time_s: None,
+        }
+    }
+}
+
+/// CMA-ES settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct OptimizerSpec {
+    /// Seed of the sampler: the same file gives the same bits.
+    #[serde(default = "seed")]
+    pub seed: u64,
+    /// Population per generation (default `4 + ⌊3 ln n⌋`).
+    #[serde(default)]
+    pub population: Option<usize>,
+    /// Initial step size in the unit cube of the parameters.
+    #[serde(default = "sigma")]
+    pub sigma: f64,
+}
+
+fn seed() -> u64 {
+    1
+}
+fn sigma() -> f64 {
+    0.25
+}
+
+impl Default for OptimizerSpec {
+    fn default() -> Self {
+        Self {
+            seed: seed(),
+            population: None,
+            sigma: sigma(),
+        }
+    }
+}
+
+/// A loaded target: its design (on the base transmission) and weight.
+#[derive(Debug, Clone)]
+pub struct Target {
+    /// The design, with the calibration's base transmission.
+    pub loaded: Loaded,
+    /// Its weight.
+    pub weight: f64,
+    /// Where its figures come from (`published` or the responses file).
+    pub figures: String,
+}
+
+/// A calibration file, checked and resolved.
+#[derive(Debug, Clone)]
+pub struct Calibration {
+    /// The file as written.
+    pub file: CalibrationFile,
+    /// Its path, as given.
+    pub origin: String,
+    /// FNV-1a hash of its bytes, hex.
+    pub hash: String,
+    /// The base transmission.
+    pub base: hmcvt_sim::Transmission,
+    /// The base transmission as JSON (what the parameters write into).
+    pub base_json: serde_json::Value,
+    /// The parameters, resolved.
+    pub parameters: Vec<Resolved>,
+    /// The targets.
+    pub targets: Vec<Target>,
+    /// The held-out designs.
+    pub validation: Vec<Target>,
+}
+
+/// Most parameters a calibration may identify.
+pub const MAX_PARAMETERS: usize = 32;
+
+/// Reads and checks a calibration file.
+pub fn load(path: &Path) -> anyhow::Result<Calibration> {
+    let origin = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| input(format!("{origin}: cannot read: {e}")))?;
+    let text =
+        String::from_utf8(bytes.clone()).map_err(|_| input(format!("{origin}: not UTF-8 text")))?;
+    let file: CalibrationFile = crate::json_input::deserialize(&text, &origin)?;
+    let mut h = crate::sweep::plan::Fnv::new();
+    h.write(&bytes);
+    let base_dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let read = |place: &str, rel: &str| -> anyhow::Result<(String, String)> {
+        let p = base_dir.join(rel);
+        std::fs::read_to_string(&p)
+            .map(|t| (p.display().to_string(), t))
+            .map_err(|e| {
+                input(format!(
+                    "{origin}: {place}: cannot read {}: {e}",
+                    p.display()
+                ))
+            })
+    };
+    let err = |place: &str, msg: String| input(one_line(&format!("{origin}: {place}: {msg}")));
+    if !is_file_name(&file.name) {
+        return Err(err(
+            "name",
+            format!("\"{}\" must be letters, digits, `-` or `_`", file.name),
+        ));
+    }
+    let base = file.transmission.load(&read)?;
+    let base_json = serde_json::to_value(&base)?;
+    if file.parameters.is_empty() {
+        return Err(err("parameters", "name at least one parameter".into()));
+    }
+    if file.parameters.len() > MAX_PARAMETERS {
+        return Err(err(
+            "parameters",
+            format!(
+                "{} parameters, at most {MAX_PARAMETERS}",
+                file.parameters.len()
+            ),
+        ));
+    }
+    let mut parameters = Vec::new();
+    for (i, p) in file.parameters.iter().enumerate() {
+        let place = format!("parameters[{i}]");
+        if !(p.min.is_finite() && p.max.is_finite() && p.min < p.max) {
+            return Err(err(
+                &format!("{place}.min"),
+                format!(
+                    "bounds {}..{} must be finite with min < max",
+                    num(p.min),
+                    num(p.max)
+                ),
+            ));
+        }
+        if p.scale == Scale::Log && p.min <= 0.0 {
+            return Err(err(
+                &format!("{place}.min"),
+                format!("a log scale needs bounds > 0, not {}", num(p.min)),
+            ));
+        }
+        if let Some(j) = file.parameters[..i].iter().position(|q| q.path == p.path) {
+            return Err(err(
+                &format!("{place}.path"),
+                format!("\"{}\" is also parameters[{j}]", p.path),
+            ));
+        }
+        let r = Resolved::new(p, &base_json)
+            .map_err(|e| err(&format!("{place}.path"), format!("\"{}\": {e}", p.path)))?;
+        parameters.push(r);
+    }
+    // Every parameter at the middle of its range must give a valid
+    // transmission, or the whole search would fail on a typo'd path.
+    let u = vec![0.5; parameters.len()];
+    if let Err(e) = super::problem::build(&base_json, &parameters, &u) {
+        return Err(err(
+            "parameters",
+            format!("the mid-range transmission is invalid: {e}"),
+        ));
+    }
+    if file.targets.is_empty() {
+        return Err(err("targets", "name at least one target design".into()));
+    }
+    let load_targets = |list: &[TargetSpec], key: &str| -> anyhow::Result<Vec<Target>> {
+        list.iter()
+            .enumerate()
+            .map(|(i, t)| load_target(t, &format!("{key}[{i}]"), &base_dir, &origin, &base))
+            .collect()
+    };
+    let targets = load_targets(&file.targets, "targets")?;
+    let validation = load_targets(&file.validation, "validation")?;
+    if let Some(f) = &file.budget.time_s
+        && !(f.is_finite() && *f > 0.0)
+    {
+        return Err(err("budget.time_s", format!("{} must be > 0", num(*f))));
+    }
+    if file.budget.evaluations == 0 || file.budget.evaluations > 10_000_000 {
+        return Err(err(
+            "budget.evaluations",
+            format!("{} must be within 1–10,000,000", file.budget.evaluations),
+        ));
+    }
+    if !(file.optimizer.sigma.is_finite()
+        && file.optimizer.sigma > 0.0
+        && file.optimizer.sigma <= 1.0)
+    {
+        return Err(err(
+            "optimizer.sigma",
+            format!("{} must be within (0, 1]", num(file.optimizer.sigma)),
+        ));
+    }
+    if let Some(n) = file.optimizer.population
+        && !(2..=1000).contains(&n)
+    {
+        return Err(err(
+            "optimizer.population",
+            format!("{n} must be within 2–1000"),
+        ));
+    }
+    for (k, w) in [
+        ("rank", file.loss.rank),
+        ("magnitude", file.loss.magnitude),
+        ("scheme", file.loss.scheme),
+        ("conclusion", file.loss.conclusion),
+        ("failure", file.loss.failure),
+    ] {
+        if !(w.is_finite() && w >= 0.0) {
+            return Err(err(&format!("loss.{k}"), format!("{} must be ≥ 0", num(w))));
+        }
+    }
+    Ok(Calibration {
+        file,
+        origin,
+        hash: format!("{:016x}", h.0),
+        base,
+        base_json,
+        parameters,
+        targets,
+        validation,
+    })
+}
+
+fn load_target(
+    t: &TargetSpec,
+    place: &str,
+    base_dir: &Path,
+    origin: &str,
+    base: &hmcvt_sim::Transmission,
+) -> anyhow::Result<Target> {
+    let err = |msg: String| input(one_line(&format!("{origin}: {place}: {msg}")));
+    if !(t.weight.is_finite() && t.weight >= 0.0) {
+        return Err(err(format!("weight {} must be ≥ 0", num(t.weight))));
+    }
+    let path = base_dir.join(&t.design);
+    let mut loaded = match design::load_any(&path).map_err(|e| err(format!("design: {e}")))? {
+        design::AnyDesign::Runs(l) => *l,
+        design::AnyDesign::Continuous(_) => {
+            return Err(err(format!(
+                "design: {} is a continuous run, which has no figures to fit",
+                path.display()
+            )));
+        }
+    };
+    loaded.transmission = base.clone();
+    let mut figures = "published".to_string();
+    if let Some(rel) = &t.responses_file {
+        let p = base_dir.join(rel);
+        let text = std::fs::read_to_string(&p)
+            .map_err(|e| err(format!("responses_file: cannot read {}: {e}", p.display())))?;
+        let name = p.display().to_string();
+        let r = crate::responses::parse_csv(&text, &name)?;
+        if r.runs() != loaded.runs.len() {
+            return Err(err(format!(
+                "responses_file: {name} has {} data rows, but the design has {} runs",
+                r.runs(),
+                loaded.runs.len()
+            )));
+        }
+        if let Some(n) = r
+            .names
+            .iter()
+            .find(|n| !loaded.design.indices.iter().any(|i| &i.name == *n))
+        {
+            return Err(err(format!(
+                "responses_file: index \"{n}\" of {name} is not an index of the design"
+            )));
+        }
+        // Measured responses replace every published figure: the study's
+        // K/R, schemes and conclusions belong to its own responses.
+        loaded.published_responses = Some(r);
+        loaded.published_analysis = None;
+        loaded.design.published = Some(design::PublishedFigures {
+            source: format!("measured responses: {name}"),
+            responses_file: None,
+            analysis_file: None,
+            run_figures: Vec::new(),
+            sequence: None,
+            best_run: None,
+            notes: Vec::new(),
+            inconsistencies: Vec::new(),
+        });
+        figures = name;
+    }
+    if loaded.design.published.is_none() {
+        return Err(err(format!(
+            "design: {} has no published figures and no responses_file is given: nothing to fit",
+            path.display()
+        )));
+    }
+    Ok(Target {
+        loaded,
+        weight: t.weight,
+        figures,
+    })
+}
