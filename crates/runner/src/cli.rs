@@ -244,4 +244,8 @@ pub struct RunArgs {
     /// Treatment of failed runs of an orthogonal array.
     #[arg(long, value_enum, default_value_t = MissingArg::Skip)]
     pub missing: MissingArg,
+    /// Run on this transmission file instead of the design's (e.g. a
+    /// calibrated one, `designs/hmcvt-calibrated.json`).
+    #[arg(long)]
+    pub transmission: Option<PathBuf>,
 }

@@ -149,6 +149,14 @@ impl TransmissionRef {
     }
 }
 
+/// Reads and checks a transmission file named on the command line.
+pub fn load_transmission(path: &Path) -> anyhow::Result<Transmission> {
+    let name = path.display().to_string();
+    let text =
+        std::fs::read_to_string(path).map_err(|e| input(format!("{name}: cannot read: {e}")))?;
+    Transmission::from_json(&text).map_err(|e| input(one_line(&format!("{name}: {e}"))))
+}
+
 /// The runs of an experiment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]

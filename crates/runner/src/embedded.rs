@@ -28,7 +28,19 @@ pub const FILES: &[(&str, &str)] = files![
     "designs/paper/tables-3-6.published.json",
     "designs/paper/table-9.published.json",
     "designs/paper/table-10.published.json",
+    "designs/hmcvt-calibrated.json",
+    "designs/calibration/f2n-f3p.transmission.json",
+    "designs/calibration/f2n-f3p.json",
 ];
+
+/// The calibration file of [`FIT`] (its targets are the fitted designs).
+pub const FIT_CALIBRATION: &str = "designs/calibration/f2n-f3p.json";
+
+/// The final calibrated transmission ("this model" of `hmcvt reproduce`).
+pub const CALIBRATED: &str = "designs/hmcvt-calibrated.json";
+
+/// The transmission calibrated on Tables 3–7 only (held-out validation).
+pub const FIT: &str = "designs/calibration/f2n-f3p.transmission.json";
 
 /// The designs `hmcvt reproduce` runs, in report order.
 pub const DESIGNS: [&str; 7] = [
@@ -47,7 +59,7 @@ pub fn text(path: &str) -> Option<&'static str> {
 }
 
 /// `base/rel` with `.` and `..` resolved lexically, `/`-separated.
-fn join(base: &Path, rel: &str) -> String {
+pub fn join(base: &Path, rel: &str) -> String {
     let mut out = PathBuf::new();
     for c in base.join(rel).components() {
         match c {

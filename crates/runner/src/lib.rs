@@ -104,9 +104,24 @@ pub fn execute(command: &Command) -> anyhow::Result<String> {
 }
 
 fn run_command(args: &cli::RunArgs) -> anyhow::Result<String> {
+    let override_t = args
+        .transmission
+        .as_deref()
+        .map(design::load_transmission)
+        .transpose()?;
     let loaded = match design::load_any(&args.design)? {
-        design::AnyDesign::Runs(l) => *l,
-        design::AnyDesign::Continuous(l) => return run_continuous(args, &l),
+        design::AnyDesign::Runs(mut l) => {
+            if let Some(t) = override_t {
+                l.transmission = t;
+            }
+            *l
+        }
+        design::AnyDesign::Continuous(mut l) => {
+            if let Some(t) = override_t {
+                l.transmission = t;
+            }
+            return run_continuous(args, &l);
+        }
     };
     let cfg = run::RunConfig {
         jobs: args.jobs,

@@ -20,37 +20,87 @@ use crate::output::{self, write_file};
 use crate::plot::{FactorEffect, MainEffects, main_effects_plot};
 use crate::report::AnalyzeReport;
 use crate::run::{self, DesignRun, Missing, RunConfig};
+use crate::run_report::RunReport;
 use crate::run_table;
 use crate::table::Style;
+use hmcvt_sim::Transmission;
 
 /// One design's results.
 pub enum Done {
-    /// An array or explicit-run design.
-    Runs(Box<Loaded>, Box<DesignRun>),
-    /// A continuous run.
+    /// An array or explicit-run design: on the calibrated model, and its
+    /// reports on the other models.
+    Runs(Box<Loaded>, Box<DesignRun>, Box<Beside>),
+    /// A continuous run (calibrated model).
     Continuous(Box<LoadedContinuous>, Box<ContinuousDone>),
+}
+
+/// A design's reports on the models shown beside the calibrated one.
+pub struct Beside {
+    /// On the uncalibrated reference (`designs/hmcvt-reference.json`).
+    pub reference: RunReport,
+    /// On the first calibration's model, fitted to Tables 3–7 only
+    /// (`designs/calibration/f2n-f3p.transmission.json`): the held-out figures.
+    pub fit: RunReport,
+}
+
+/// The models `hmcvt reproduce` compares, from the embedded files.
+pub struct Models {
+    /// "This model": the final calibration (`designs/hmcvt-calibrated.json`).
+    pub calibrated: Transmission,
+    /// The uncalibrated reference.
+    pub reference: Transmission,
+    /// Calibrated on the F2(N) → F3(P) simulations only (validation).
+    pub fit: Transmission,
+}
+
+impl Models {
+    /// The embedded models.
+    pub fn embedded() -> anyhow::Result<Self> {
+        let t = |path: &str| -> anyhow::Result<Transmission> {
+            let text =
+                embedded::text(path).ok_or_else(|| anyhow::anyhow!("{path} is not embedded"))?;
+            Transmission::from_json(text).map_err(|e| anyhow::anyhow!("{path}: {e}"))
+        };
+        Ok(Self {
+            calibrated: t(embedded::CALIBRATED)?,
+            reference: Transmission::reference(),
+            fit: t(embedded::FIT)?,
+        })
+    }
 }
 
 /// Runs every embedded design with `jobs` threads (0: one per core).
 pub fn run_all(jobs: usize, progress: &dyn Fn(&str)) -> anyhow::Result<Vec<Done>> {
+    let models = Models::embedded()?;
     let mut out = Vec::new();
     for path in embedded::DESIGNS {
         progress(path);
         let text = embedded::text(path).expect("DESIGNS lists embedded files");
         if continuous_design::is_continuous(text) {
-            let loaded =
+            let mut loaded =
                 continuous_design::parse(text, path, |p, r| embedded::resolve(path, p, r))?;
+            loaded.transmission = models.calibrated.clone();
             let done = continuous_design::run(&loaded);
             out.push(Done::Continuous(Box::new(loaded), Box::new(done)));
         } else {
-            let loaded = embedded::load(path)?;
-            let cfg = RunConfig {
-                jobs,
-                trace_rate_hz: Some(output::TRACE_RATE_HZ),
-                missing: Missing::Skip,
+            let mut loaded = embedded::load(path)?;
+            let on = |loaded: &mut Loaded, t: &Transmission, trace: bool| {
+                loaded.transmission = t.clone();
+                let cfg = RunConfig {
+                    jobs,
+                    trace_rate_hz: trace.then_some(output::TRACE_RATE_HZ),
+                    missing: Missing::Skip,
+                };
+                run::run_design(loaded, &cfg)
             };
-            let done = run::run_design(&loaded, &cfg)?;
-            out.push(Done::Runs(Box::new(loaded), Box::new(done)));
+            let reference = on(&mut loaded, &models.reference, false)?.report;
+            let fit = on(&mut loaded, &models.fit, false)?.report;
+            let done = on(&mut loaded, &models.calibrated, true)?;
+            out.push(Done::Runs(
+                Box::new(loaded),
+                Box::new(done),
+                Box::new(Beside { reference, fit }),
+            ));
         }
     }
     Ok(out)
@@ -59,15 +109,25 @@ pub fn run_all(jobs: usize, progress: &dyn Fn(&str)) -> anyhow::Result<Vec<Done>
 /// Writes every report of `done` into `dir`; returns the files written,
 /// relative to `dir`, in writing order.
 pub fn write_all(dir: &Path, done: &[Done]) -> anyhow::Result<Vec<String>> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| crate::error::input(format!("{}: cannot create: {e}", dir.display())))?;
+    for d in [dir.to_path_buf(), dir.join("reference")] {
+        std::fs::create_dir_all(&d)
+            .map_err(|e| crate::error::input(format!("{}: cannot create: {e}", d.display())))?;
+    }
     let mut written = Vec::new();
     let mut put = |name: String, bytes: &[u8]| put_file(dir, &mut written, name, bytes);
     for d in done {
         match d {
-            Done::Runs(loaded, run) => {
+            Done::Runs(loaded, run, beside) => {
                 let name = &loaded.design.name;
                 let r = &run.report;
+                put(
+                    format!("reference/{name}.json"),
+                    (serde_json::to_string_pretty(&beside.reference)? + "\n").as_bytes(),
+                )?;
+                put(
+                    format!("reference/{name}.md"),
+                    run_table::render(&beside.reference, Style::Markdown).as_bytes(),
+                )?;
                 put(
                     format!("{name}.json"),
                     (serde_json::to_string_pretty(r)? + "\n").as_bytes(),

@@ -51,6 +51,55 @@ struct Conclusion {
     agree: bool,
 }
 
+/// The conclusions a report compares with the study: its switching
+/// sequence and its best run.
+fn conclusions_of(r: &RunReport) -> Vec<Conclusion> {
+    let mut out = Vec::new();
+    let Some(p) = &r.published else {
+        return out;
+    };
+    let source = &p.source;
+    if let Some(seq) = &p.sequence {
+        out.push(Conclusion {
+            question: format!("{source}: switching sequence"),
+            study: format!("`{}`", seq.study),
+            model: seq
+                .model_schedule
+                .clone()
+                .unwrap_or_else(|| format!("`{}`", seq.model)),
+            agree: seq.agree,
+        });
+    }
+    if let Some(b) = &p.best_run {
+        out.push(Conclusion {
+            question: format!("{source}: best run"),
+            study: b.study.to_string(),
+            model: b.model.map_or("—".into(), |m| m.to_string()),
+            agree: b.agree,
+        });
+    }
+    out
+}
+
+/// The conclusions of two models side by side (same questions, in order).
+fn two_model_table(first: &str, a: &[Conclusion], second: &str, b: &[Conclusion]) -> String {
+    let mut s =
+        format!("| Question | Study | {first} | | {second} | |\n|---|---|---|---|---|---|\n");
+    for (x, y) in a.iter().zip(b) {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            x.question,
+            x.study,
+            x.model,
+            yes_no(x.agree),
+            y.model,
+            yes_no(y.agree)
+        );
+    }
+    s
+}
+
 /// A Markdown table of conclusions, the study's beside `other`.
 fn conclusions_table(other: &str, rows: &[Conclusion]) -> String {
     let mut s = format!("| Question | Study | {other} | |\n|---|---|---|---|\n");
@@ -73,12 +122,14 @@ pub fn render(done: &[Done], files: &[String]) -> anyhow::Result<String> {
     let mut out = String::new();
     let mut conclusions: Vec<Conclusion> = Vec::new();
     let mut own: Vec<Conclusion> = Vec::new();
+    let mut ref_conclusions: Vec<Conclusion> = Vec::new();
     let mut body = String::new();
     let mut exact = String::new();
     let mut errors = String::new();
     for d in done {
         match d {
-            Done::Runs(loaded, run) => {
+            Done::Runs(loaded, run, beside) => {
+                ref_conclusions.extend(conclusions_of(&beside.reference));
                 if loaded.published_responses.is_some() || loaded.published_analysis.is_some() {
                     exact.push_str(&exact_section(loaded, &mut errors, &mut own)?);
                 }
@@ -114,13 +165,25 @@ The study simulated its HMCVT in SimulationX with parameters it does not publish
 So its figures are not expected to equal the study's: what is compared is the conclusions, and the range analysis of the study's own published figures, which is reproduced exactly.\n"
     )?;
     writeln!(out, "## Conclusions\n")?;
-    out.push_str(&conclusions_table("This model", &conclusions));
-    let agree = conclusions.iter().filter(|c| c.agree).count();
     writeln!(
         out,
-        "\n{agree} of {} conclusions agree. A sequence agrees when this model's whole schedule (its confirmation run, fixed clutches included) follows the study's order; a best run agrees when the weighted index ranks pick the same run.\n",
-        conclusions.len()
+        "\"This model\" is the calibrated transmission [`designs/hmcvt-calibrated.json`](../designs/hmcvt-calibrated.json) (`hmcvt calibrate designs/calibration/all.json`, [docs/calibrate.md](../docs/calibrate.md)); the uncalibrated reference (`designs/hmcvt-reference.json`) stands beside it, its reports in [`reference/`](reference/).\n"
     )?;
+    out.push_str(&two_model_table(
+        "This model (calibrated)",
+        &conclusions,
+        "Reference (uncalibrated)",
+        &ref_conclusions,
+    ));
+    let agree = conclusions.iter().filter(|c| c.agree).count();
+    let ref_agree = ref_conclusions.iter().filter(|c| c.agree).count();
+    writeln!(
+        out,
+        "\n{agree} of {} conclusions agree on the calibrated model, {ref_agree} of {} on the reference. A sequence agrees when the model's whole schedule (its confirmation run, fixed clutches included) follows the study's order; a best run agrees when the weighted index ranks pick the same run.\n",
+        conclusions.len(),
+        ref_conclusions.len()
+    )?;
+    out.push_str(&calibration_section(done)?);
     writeln!(
         out,
         "Do the study's conclusions follow from its own published figures, under this tool's range analysis and balance (weights 1, 2, 3, 3)?\n"
@@ -437,6 +500,7 @@ fn design_section(
     let Some(p) = &r.published else {
         return s;
     };
+    conclusions.extend(conclusions_of(r));
     let source = &p.source;
     if !p.responses.is_empty() {
         let names: Vec<&str> = d.indices.iter().map(|i| i.name.as_str()).collect();
@@ -518,15 +582,6 @@ fn design_section(
                 .map_or(String::new(), |x| format!(" (schedule {x})")),
             if seq.agree { "agree" } else { "differ" }
         );
-        conclusions.push(Conclusion {
-            question: format!("{source}: switching sequence"),
-            study: format!("`{}`", seq.study),
-            model: seq
-                .model_schedule
-                .clone()
-                .unwrap_or_else(|| format!("`{}`", seq.model)),
-            agree: seq.agree,
-        });
     }
     if let Some(b) = &p.best_run {
         let model = b.model.map_or("—".into(), |m| m.to_string());
@@ -542,12 +597,6 @@ fn design_section(
                 .join(" / "),
             if b.agree { "agree" } else { "differ" }
         );
-        conclusions.push(Conclusion {
-            question: format!("{source}: best run"),
-            study: b.study.to_string(),
-            model,
-            agree: b.agree,
-        });
     }
     if let Some(c) = &r.confirmation {
         let _ = writeln!(
@@ -604,4 +653,101 @@ fn study_errors(loaded: &Loaded) -> String {
         );
     }
     s
+}
+
+/// The designs a calibration file of the embedded set fits (its `targets`),
+/// as embedded design paths.
+fn fitted_designs(calibration: &str) -> Vec<String> {
+    let Some(text) = crate::embedded::text(calibration) else {
+        return Vec::new();
+    };
+    let Ok(v) = serde_json::from_str::<Value>(text) else {
+        return Vec::new();
+    };
+    let base = std::path::Path::new(calibration)
+        .parent()
+        .unwrap_or(std::path::Path::new(""));
+    v.get("targets")
+        .and_then(Value::as_array)
+        .map(|ts| {
+            ts.iter()
+                .filter_map(|t| t.get("design").and_then(Value::as_str))
+                .map(|d| crate::embedded::join(base, d))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The three models' standings, and the held-out figures of the first
+/// calibration.
+fn calibration_section(done: &[Done]) -> anyhow::Result<String> {
+    use crate::calibrate::standing::{Standing, markdown_table};
+    let runs: Vec<(&Loaded, &RunReport, &crate::reproduce::Beside)> = done
+        .iter()
+        .filter_map(|d| match d {
+            Done::Runs(l, r, b) => Some((l.as_ref(), &r.report, b.as_ref())),
+            Done::Continuous(..) => None,
+        })
+        .collect();
+    let fitted = fitted_designs(crate::embedded::FIT_CALIBRATION);
+    let is_fitted = |l: &Loaded| fitted.iter().any(|f| f == &l.origin);
+    let mut s = String::new();
+    writeln!(s, "## The models against the study\n")?;
+    writeln!(
+        s,
+        "Measured on the shipped designs. ρ: Spearman rank correlation of the model's per-run responses with the study's (as each index's goal judges them: |δ| for index I, nominal-the-best at 0), one figure per design; L9 mean / K̄: the model's grand mean over the study's; ρ of R: rank correlation of the factors' ranges with the study's (Tables 9, 10 publish no per-run responses).\n"
+    )?;
+    let rows = vec![
+        (
+            "Reference (uncalibrated)".to_string(),
+            Standing::of(runs.iter().map(|(l, _, b)| (*l, &b.reference))),
+        ),
+        (
+            "Calibrated on Tables 3–7 (`designs/calibration/f2n-f3p.json`)".to_string(),
+            Standing::of(runs.iter().map(|(l, _, b)| (*l, &b.fit))),
+        ),
+        (
+            "Calibrated on all (`designs/calibration/all.json`): this model".to_string(),
+            Standing::of(runs.iter().map(|(l, r, _)| (*l, *r))),
+        ),
+    ];
+    s.push_str(&markdown_table(&rows));
+    writeln!(
+        s,
+        "\nHeld out: the first calibration fits only {}; the other designs were never seen by it:\n",
+        fitted
+            .iter()
+            .map(|f| format!("`{f}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )?;
+    let split = vec![
+        (
+            "Tables 3–7 model, fitted designs".to_string(),
+            Standing::of(
+                runs.iter()
+                    .filter(|(l, ..)| is_fitted(l))
+                    .map(|(l, _, b)| (*l, &b.fit)),
+            ),
+        ),
+        (
+            "Tables 3–7 model, held-out designs".to_string(),
+            Standing::of(
+                runs.iter()
+                    .filter(|(l, ..)| !is_fitted(l))
+                    .map(|(l, _, b)| (*l, &b.fit)),
+            ),
+        ),
+        (
+            "Reference, the same held-out designs".to_string(),
+            Standing::of(
+                runs.iter()
+                    .filter(|(l, ..)| !is_fitted(l))
+                    .map(|(l, _, b)| (*l, &b.reference)),
+            ),
+        ),
+    ];
+    s.push_str(&markdown_table(&split));
+    s.push('\n');
+    Ok(s)
 }

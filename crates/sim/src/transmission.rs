@@ -103,8 +103,10 @@ pub struct Provenance {
 pub struct ProvenanceParameter {
     /// Path into the transmission (`load.vehicle.mass_kg`).
     pub path: String,
-    /// The base transmission's value (the first one for a `[*]` path).
-    pub before: f64,
+    /// The base transmission's value (the first one for a `[*]` path; 1
+    /// for a `scale` parameter; `None` where the base has no such key and
+    /// the simulator's default applied).
+    pub before: Option<f64>,
     /// The calibrated value (for `scale` parameters: the factor).
     pub after: f64,
 }

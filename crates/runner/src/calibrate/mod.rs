@@ -23,6 +23,7 @@ pub mod optimize;
 pub mod params;
 pub mod problem;
 pub mod report;
+pub mod standing;
 
 use std::path::{Path, PathBuf};
 
@@ -257,7 +258,7 @@ pub fn calibrate(
             .iter()
             .map(|p| ProvenanceParameter {
                 path: p.path.clone(),
-                before: p.before.unwrap_or(f64::NAN),
+                before: p.before,
                 after: p.after,
             })
             .collect(),
