@@ -5,6 +5,7 @@
 
 mod analyze;
 mod array;
+mod calibrate;
 mod design;
 mod errors;
 mod indices;

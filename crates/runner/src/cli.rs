@@ -89,6 +89,10 @@ pub enum SchemaKind {
     SweepFile,
     /// The report of `hmcvt merge` (`report.json` of a sweep directory).
     Sweep,
+    /// Calibration files (`designs/calibration/*.json`).
+    CalibrationFile,
+    /// The report of `hmcvt calibrate` (`report.json` of its folder).
+    Calibration,
 }
 
 #[derive(Debug, Args)]

@@ -11,7 +11,7 @@ use crate::report::AnalyzeReport;
 use crate::run_report::RunReport;
 
 /// Every kind but `All`, with its file name under `docs/schema/`.
-pub const KINDS: [(SchemaKind, &str); 9] = [
+pub const KINDS: [(SchemaKind, &str); 11] = [
     (SchemaKind::Design, "design.json"),
     (SchemaKind::ContinuousDesign, "continuous-design.json"),
     (SchemaKind::Analyze, "analyze-report.json"),
@@ -21,6 +21,8 @@ pub const KINDS: [(SchemaKind, &str); 9] = [
     (SchemaKind::Indices, "indices-report.json"),
     (SchemaKind::SweepFile, "sweep-file.json"),
     (SchemaKind::Sweep, "sweep-report.json"),
+    (SchemaKind::CalibrationFile, "calibration-file.json"),
+    (SchemaKind::Calibration, "calibration-report.json"),
 ];
 
 fn value<T: JsonSchema>() -> serde_json::Value {
@@ -38,6 +40,8 @@ fn of(kind: SchemaKind) -> serde_json::Value {
         SchemaKind::Indices => value::<crate::indices_cmd::IndicesReport>(),
         SchemaKind::SweepFile => value::<crate::sweep::file::SweepFile>(),
         SchemaKind::Sweep => value::<crate::sweep::report::SweepReport>(),
+        SchemaKind::CalibrationFile => value::<crate::calibrate::file::CalibrationFile>(),
+        SchemaKind::Calibration => value::<crate::calibrate::report::CalibrationReport>(),
         SchemaKind::All => serde_json::Value::Object(
             KINDS
                 .iter()

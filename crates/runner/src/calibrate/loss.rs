@@ -374,7 +374,8 @@ mod tests {
         assert_eq!(scheme_mismatch("B3C2(C2B3)", "C2B3"), 0.0);
         assert!((scheme_mismatch("B3A3", "B3C1") - (1.0 - 1.0 / 3.0)).abs() < 1e-12);
         assert_eq!(scheme_mismatch("A1", "B2"), 1.0);
-        assert_eq!(scheme_mismatch("A3B3C3D2(3)", "A3B3C3D2D3"), 0.0);
+        assert_eq!(scheme_mismatch("A3B3C3D2(3)", "D2(3)A3B3C3"), 0.0);
+        assert!((scheme_mismatch("A3B3C3D2(3)", "A3B3C3D2") - 0.2).abs() < 1e-12);
         assert_eq!(scheme_mismatch("not a scheme!", "A1"), 1.0);
     }
 
@@ -385,7 +386,7 @@ mod tests {
         assert!((r - 2f64.ln().powi(2)).abs() < 1e-12);
         assert_eq!(residual("x", 1e9, 1.0, 0.0), CAP);
         // A negative model value counts as zero, not as a huge ratio.
-        assert!((residual("x", -5.0, 10.0, 0.5) - (0.5f64 / 10.5).ln().powi(2)).abs() < 1e-12);
+        assert!((residual("x", -5.0, 10.0, 2.0) - (2.0f64 / 12.0).ln().powi(2)).abs() < 1e-12);
         assert!((residual("at_time_s", 10.5, 10.0, 0.0) - 4.0).abs() < 1e-12);
     }
 }

@@ -296,6 +296,13 @@ pub fn calibrate(
 /// The command.
 pub fn command(args: &CalibrateArgs) -> anyhow::Result<String> {
     let cal = file::load(&args.calibration)?;
+    if let Some(n) = args.evaluations
+        && !(1..=10_000_000).contains(&n)
+    {
+        return Err(crate::error::input(format!(
+            "--evaluations {n}: must be within 1–10,000,000"
+        )));
+    }
     let out = args
         .out
         .clone()

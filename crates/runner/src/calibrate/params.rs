@@ -13,9 +13,10 @@
 //! `set` (the default) writes the parameter's value at every place the path
 //! names; `scale` multiplies each base value by it (a table keeps its shape).
 //! A place whose base value is a JSON integer (`friction_surfaces`) takes the
-//! value rounded to the nearest integer. Object keys that do not exist yet
-//! are created when only keys follow (so `measurement.impact_span_s` can be
-//! set on a file that has no `measurement`).
+//! value rounded to the nearest integer. A last key that does not exist yet
+//! is created (the file format then says whether it may be there), and so is
+//! an optional top-level section ([`OPTIONAL_SECTIONS`]: `measurement.impact_span_s`
+//! can be set on a file that has no `measurement`).
 //!
 //! The optimizer works in the unit cube: `u ∈ [0, 1]` maps to
 //! `lo + u·(hi − lo)` (linear) or `lo·(hi/lo)^u` (log). A `u` outside the
@@ -107,6 +108,10 @@ pub fn fold(u: f64) -> f64 {
     if m > 1.0 { 2.0 - m } else { m }
 }
 
+/// Optional top-level sections of a transmission file that a parameter may
+/// create when the base file has none.
+pub const OPTIONAL_SECTIONS: &[&str] = &["measurement"];
+
 /// One segment of a path.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Segment {
@@ -193,7 +198,11 @@ pub fn resolve(root: &Value, segments: &[Segment]) -> Result<Vec<(String, Option
         match (first, v) {
             (Segment::Key(k), Value::Object(m)) => match m.get(k) {
                 Some(child) => walk(child, rest, format!("{at}/{k}"), out),
-                None if rest.iter().all(|s| matches!(s, Segment::Key(_))) => {
+                None if rest.is_empty()
+                    || (at.is_empty()
+                        && OPTIONAL_SECTIONS.contains(&k.as_str())
+                        && rest.iter().all(|s| matches!(s, Segment::Key(_)))) =>
+                {
                     let mut p = format!("{at}/{k}");
                     for s in rest {
                         if let Segment::Key(k) = s {
