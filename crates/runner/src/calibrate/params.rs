@@ -7,8 +7,9 @@
 //! - `load.vehicle.mass_kg` — object keys, separated by dots;
 //! - `bodies[hm_output].inertia_kg_m2` — `[name]` picks the element of an
 //!   array whose `"name"` is `name`; `[3]` the element at index 3 (0-based);
-//! - `clutches[*].friction_surfaces`, `friction_materials.wet_paper.kinetic.coefficient[*]`
-//!   — `[*]` every element, so one parameter sets several values.
+//! - `clutches[*].friction_surfaces`, `friction_materials.wet_paper.kinetic.coefficient[*]`,
+//!   `actuators[*].delay_s` — `[*]` every element of a list (or every value
+//!   of an object), so one parameter sets several values.
 //!
 //! `set` (the default) writes the parameter's value at every place the path
 //! names; `scale` multiplies each base value by it (a table keeps its shape).
@@ -256,6 +257,15 @@ pub fn resolve(root: &Value, segments: &[Segment]) -> Result<Vec<(String, Option
                 }
                 Ok(())
             }
+            (Segment::All, Value::Object(m)) => {
+                if m.is_empty() {
+                    return Err(format!("{} is empty", pointer_or_root(&at)));
+                }
+                for (k, child) in m {
+                    walk(child, rest, format!("{at}/{k}"), out)?;
+                }
+                Ok(())
+            }
             (Segment::Key(k), _) => Err(format!(
                 "{} is not an object, so it has no key \"{k}\"",
                 pointer_or_root(&at)
@@ -408,6 +418,7 @@ mod tests {
             &["/bodies/0/inertia_kg_m2=0.1", "/bodies/1/inertia_kg_m2=0.2"],
         );
         check("table.y[*]", &["/table/y/0=1", "/table/y/1=2"]);
+        check("load[*].mass_kg", &["/load/vehicle/mass_kg=4500"]);
         check("load.vehicle.new_key", &["/load/vehicle/new_key=new"]);
         check(
             "measurement.impact_span_s",
