@@ -51,8 +51,10 @@ pub struct SweepArgs {
     #[arg(long)]
     pub out: PathBuf,
     /// Run only shard I of N (0-based, ids ≡ I mod N); without it every run
-    /// is made and the report written.
-    #[arg(long, value_name = "I/N", conflicts_with = "shard_from_env")]
+    /// is made and the report written. `slurm`: I and N from the Slurm job
+    /// array (SLURM_ARRAY_TASK_ID of SLURM_ARRAY_TASK_COUNT tasks; in a
+    /// rerun of some tasks, N of the shard files already in --out).
+    #[arg(long, value_name = "I/N|slurm", conflicts_with = "shard_from_env")]
     pub shard: Option<String>,
     /// Read the shard index I from this environment variable (N from --shards).
     #[arg(long, value_name = "VAR", requires = "shards")]

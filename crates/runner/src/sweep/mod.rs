@@ -6,6 +6,7 @@
 //! - [`plan`]: run ids, parameters of each run, the manifest and its hash.
 //! - [`record`]: one run's result as a JSON line; simulating a run.
 //! - [`shard`]: running a shard resumably (`hmcvt sweep`).
+//! - [`slurm`]: the shard of a Slurm job array task (`--shard slurm`).
 //! - [`reader`], [`merge`]: streaming the shard files in id order.
 //! - [`analysis`]: per-condition and cross-condition analysis.
 //! - [`report`], [`plot`]: the report (JSON, Markdown, tables) and its plot.
@@ -23,6 +24,7 @@ pub mod record;
 pub mod report;
 pub mod rng;
 pub mod shard;
+pub mod slurm;
 
 use std::io::Write;
 use std::path::Path;
@@ -119,7 +121,7 @@ fn write_plan(sweep: &Sweep, format: PlanFormat, out: &mut impl Write) -> std::i
 fn parse_shard(s: &str) -> anyhow::Result<(u64, u64)> {
     let bad = || {
         input(format!(
-            "--shard: \"{}\" is not I/N with 0 ≤ I < N (e.g. 0/3)",
+            "--shard: \"{}\" is not I/N with 0 ≤ I < N (e.g. 0/3), nor slurm",
             file::one_line(s)
         ))
     };
@@ -136,6 +138,18 @@ fn parse_shard(s: &str) -> anyhow::Result<(u64, u64)> {
 
 fn shard_of(args: &SweepArgs) -> anyhow::Result<Option<(u64, u64)>> {
     if let Some(s) = &args.shard {
+        if s == "slurm" {
+            let t = slurm::shard_from_env(&args.out)?;
+            if t.from == slurm::CountFrom::Directory {
+                eprintln!(
+                    "--shard slurm: task {} of a rerun: {} shards, as the shard files in {}",
+                    t.shard,
+                    t.shards,
+                    args.out.display()
+                );
+            }
+            return Ok(Some((t.shard, t.shards)));
+        }
         return parse_shard(s).map(Some);
     }
     let (Some(var), Some(n)) = (args.shard_from_env, args.shards) else {
@@ -191,13 +205,20 @@ pub fn merge_command(args: &MergeArgs) -> anyhow::Result<String> {
 fn list_missing(dir: &Path, format: MissingFormat) -> anyhow::Result<String> {
     let sweep = merge::load_manifest(dir)?;
     let cov = merge::scan(&sweep, dir, |_| Ok(()))?;
-    let shards = || {
-        cov.missing_shards().ok_or_else(|| {
-            input(format!(
-                "{}: the shard files have different shard counts, so there is no shard list; use --list-missing ids",
+    let shards = || -> anyhow::Result<Vec<u64>> {
+        if let Some(s) = cov.missing_shards() {
+            return Ok(s);
+        }
+        if slurm::shard_counts(dir)?.is_empty() {
+            return Err(input(format!(
+                "{}: no shard file yet, so the shard count is not known: run every shard",
                 dir.display()
-            ))
-        })
+            )));
+        }
+        Err(input(format!(
+            "{}: the shard files have different shard counts, so there is no shard list; use --list-missing ids",
+            dir.display()
+        )))
     };
     Ok(match format {
         MissingFormat::Ids => merge::compact(cov.missing.iter().copied()) + "\n",
