@@ -6,6 +6,7 @@
 mod analyze;
 mod array;
 mod design;
+mod docs;
 mod errors;
 mod indices;
 mod reproduce;

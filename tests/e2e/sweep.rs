@@ -453,3 +453,179 @@ fn shard_files_of_another_manifest_and_corrupt_lines_are_errors() {
     fails(&["merge", s(&dir)], "manifest.json: no manifest");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+const SLURM_VARS: [&str; 4] = [
+    "SLURM_ARRAY_TASK_ID",
+    "SLURM_ARRAY_TASK_COUNT",
+    "SLURM_ARRAY_TASK_MIN",
+    "SLURM_ARRAY_TASK_MAX",
+];
+
+/// `hmcvt` as a task of a Slurm job array: of the array's variables only
+/// those in `env` are set (whatever the environment of the test).
+fn run_task(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut c = Command::new(hmcvt_path());
+    c.args(args).current_dir(root()).env("NO_COLOR", "1");
+    for v in SLURM_VARS {
+        c.env_remove(v);
+    }
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    c.output().expect("run hmcvt")
+}
+
+/// The variables of task `id` of `sbatch --array=MIN-MAX`.
+fn array_task<'a>(
+    id: &'a str,
+    min: &'a str,
+    max: &'a str,
+    count: &'a str,
+) -> [(&'a str, &'a str); 4] {
+    [
+        ("SLURM_ARRAY_TASK_ID", id),
+        ("SLURM_ARRAY_TASK_MIN", min),
+        ("SLURM_ARRAY_TASK_MAX", max),
+        ("SLURM_ARRAY_TASK_COUNT", count),
+    ]
+}
+
+#[test]
+fn slurm_array_tasks_take_the_shard_count_from_the_array_and_a_rerun_keeps_it() {
+    let dir = scratch("slurm");
+    let sweep = sweep_file(&dir, 13);
+    let reference = unsharded(&dir, &sweep);
+    let out = dir.join("array");
+    let task = |env: &[(&str, &str)]| {
+        let o = run_task(
+            &[
+                "sweep",
+                s(&sweep),
+                "--shard",
+                "slurm",
+                "--out",
+                s(&out),
+                "--jobs",
+                "1",
+            ],
+            env,
+        );
+        let stderr = String::from_utf8_lossy(&o.stderr).to_string();
+        assert!(o.status.success(), "{env:?}: {stderr}");
+        assert!(o.stdout.is_empty(), "a shard prints nothing on stdout");
+        stderr
+    };
+    // sbatch --array=0-3: tasks 0, 2 and 3 run, task 1 is lost.
+    for i in ["0", "2", "3"] {
+        let e = task(&array_task(i, "0", "3", "4"));
+        assert!(
+            e.contains(&format!("shard {i}/4: 10 runs (0 done before, 10 now")),
+            "{e}"
+        );
+        assert!(!e.contains("rerun"), "{e}");
+    }
+    assert_eq!(ok(&["merge", s(&out), "--list-missing", "slurm"]), "1\n");
+    fails(&["merge", s(&out)], "run again shards --array=1 of 4");
+    // sbatch --array=1: an array of one task, numbered 1; the shard files
+    // give the count.
+    let e = task(&array_task("1", "1", "1", "1"));
+    assert!(
+        e.contains("--shard slurm: task 1 of a rerun: 4 shards, as the shard files in"),
+        "{e}"
+    );
+    assert!(
+        e.contains("shard 1/4: 10 runs (0 done before, 10 now"),
+        "{e}"
+    );
+    assert_eq!(ok(&["merge", s(&out), "--list-missing", "slurm"]), "\n");
+    // A task that ran already makes nothing.
+    let e = task(&array_task("2", "0", "3", "4"));
+    assert!(
+        e.contains("shard 2/4: 10 runs (10 done before, 0 now"),
+        "{e}"
+    );
+    assert!(!e.contains("rerun"), "{e}");
+    ok(&["merge", s(&out)]);
+    same_reports(&reference, &out);
+
+    // Bad or missing variables: one line, status 2, nothing written.
+    let fresh = dir.join("fresh");
+    for (env, expect) in [
+        (vec![], "--shard slurm: SLURM_ARRAY_TASK_ID is not set"),
+        (
+            vec![
+                ("SLURM_ARRAY_TASK_ID", "x1"),
+                ("SLURM_ARRAY_TASK_COUNT", "4"),
+            ],
+            "--shard slurm: SLURM_ARRAY_TASK_ID=\"x1\" is not a number",
+        ),
+        (
+            vec![("SLURM_ARRAY_TASK_ID", "1")],
+            "neither SLURM_ARRAY_TASK_COUNT nor SLURM_ARRAY_TASK_MAX is set",
+        ),
+        (
+            array_task("1", "1", "2", "2").to_vec(),
+            "the array starts at SLURM_ARRAY_TASK_MIN=1",
+        ),
+        (
+            array_task("2", "0", "4", "3").to_vec(),
+            "the array is not 0-(N-1): SLURM_ARRAY_TASK_COUNT=3 tasks but SLURM_ARRAY_TASK_MAX=4",
+        ),
+    ] {
+        let o = run_task(
+            &["sweep", s(&sweep), "--shard", "slurm", "--out", s(&fresh)],
+            &env,
+        );
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{env:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
+        assert!(
+            stderr.starts_with("error: ") && stderr.contains(expect),
+            "{stderr:?} should contain {expect:?}"
+        );
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(!fresh.exists(), "{env:?}: nothing is written");
+    }
+    // The array grown to 0-7 over the shard files of 4.
+    let o = run_task(
+        &["sweep", s(&sweep), "--shard", "slurm", "--out", s(&out)],
+        &array_task("0", "0", "7", "8"),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains(
+            "SLURM_ARRAY_TASK_MAX=7 is not a shard of 4, the count of the shard files in"
+        ),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // --shard slurm and --shard-from-env cannot be combined.
+    let o = run_task(
+        &[
+            "sweep",
+            s(&sweep),
+            "--shard",
+            "slurm",
+            "--shard-from-env",
+            "SLURM_ARRAY_TASK_ID",
+            "--shards",
+            "4",
+            "--out",
+            s(&fresh),
+        ],
+        &array_task("0", "0", "3", "4"),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!fresh.exists());
+
+    // A directory whose shards have written no file yet has no shard list.
+    let none = dir.join("none");
+    ok(&["sweep", s(&sweep), "--shard", "0/2", "--out", s(&none)]);
+    std::fs::remove_file(none.join("shard-0-of-2.jsonl")).unwrap();
+    fails(
+        &["merge", s(&none), "--list-missing", "slurm"],
+        "no shard file yet, so the shard count is not known: run every shard",
+    );
+    assert_eq!(ok(&["merge", s(&none), "--list-missing", "ids"]), "0-39\n");
+    let _ = std::fs::remove_dir_all(&dir);
+}

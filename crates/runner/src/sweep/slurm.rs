@@ -95,6 +95,15 @@ pub fn shard(env: &dyn Fn(&str) -> Option<String>, dir: &Path) -> anyhow::Result
     let mut it = counts.iter();
     match (it.next(), it.next()) {
         (Some(&n), None) => {
+            if array_size(id, count, min, max).is_ok_and(|a| a == n) {
+                // A first run whose other tasks have started, or the whole
+                // array again.
+                return Ok(SlurmShard {
+                    shard: id,
+                    shards: n,
+                    from: CountFrom::Array,
+                });
+            }
             let top = max.unwrap_or(id).max(id);
             if top >= n {
                 let (name, v) = if id >= n {
@@ -133,34 +142,56 @@ pub fn shard(env: &dyn Fn(&str) -> Option<String>, dir: &Path) -> anyhow::Result
                     dir.display()
                 )));
             }
-            let n = match (count, max) {
-                (Some(c), Some(m)) if c != m + 1 => {
-                    return Err(input(format!(
-                        "--shard slurm: the array is not 0-(N-1): {TASK_COUNT}={c} tasks but {TASK_MAX}={m} (a step or gaps in --array?); submit --array=0-{}",
-                        c.saturating_sub(1)
-                    )));
-                }
-                (Some(c), _) => c,
-                (None, Some(m)) => m + 1,
-                (None, None) => {
-                    return Err(input(format!(
-                        "--shard slurm: neither {TASK_COUNT} nor {TASK_MAX} is set, so the shard count is not known"
-                    )));
-                }
-            };
-            if id >= n {
-                return Err(input(format!(
-                    "--shard slurm: {TASK_ID}={id} is not a shard of {n} (0 to {}); number the array tasks from 0",
-                    n.saturating_sub(1)
-                )));
-            }
             Ok(SlurmShard {
                 shard: id,
-                shards: n,
+                shards: array_size(id, count, min, max)?,
                 from: CountFrom::Array,
             })
         }
     }
+}
+
+/// The size N of an array `0-(N-1)` that holds task `id`.
+fn array_size(
+    id: u64,
+    count: Option<u64>,
+    min: Option<u64>,
+    max: Option<u64>,
+) -> anyhow::Result<u64> {
+    if let Some(a) = min
+        && a != 0
+    {
+        return Err(input(format!(
+            "--shard slurm: the array starts at {TASK_MIN}={a}, not 0"
+        )));
+    }
+    let n = match (count, max) {
+        (Some(c), Some(m)) if c != m + 1 => {
+            return Err(input(format!(
+                "--shard slurm: the array is not 0-(N-1): {TASK_COUNT}={c} tasks but {TASK_MAX}={m} (a step or gaps in --array?); submit --array=0-{}",
+                c.saturating_sub(1)
+            )));
+        }
+        (Some(c), _) => c,
+        (None, Some(m)) => m + 1,
+        (None, None) => {
+            return Err(input(format!(
+                "--shard slurm: neither {TASK_COUNT} nor {TASK_MAX} is set, so the shard count is not known"
+            )));
+        }
+    };
+    if n == 0 {
+        return Err(input(format!(
+            "--shard slurm: {TASK_COUNT}=0: an array of no task"
+        )));
+    }
+    if id >= n {
+        return Err(input(format!(
+            "--shard slurm: {TASK_ID}={id} is not a shard of {n} (0 to {}); number the array tasks from 0",
+            n - 1
+        )));
+    }
+    Ok(n)
 }
 
 /// [`shard`] with the process's environment.

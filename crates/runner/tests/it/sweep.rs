@@ -325,3 +325,230 @@ fn missing_runs_are_named_for_a_scheduler() {
         assert_eq!(parse_shard_file_name(bad), None, "{bad}");
     }
 }
+
+#[test]
+fn slurm_array_tasks_take_their_shard_from_the_array_or_on_a_rerun_from_the_directory() {
+    use hmcvt_runner::sweep::slurm::{self, CountFrom, SlurmShard};
+    let dir = scratch("slurm");
+    // files: shard files already in the output directory (empty: only their
+    // names count); env: the array task's variables (unset when absent).
+    let check = |case: &str,
+                 files: &[&str],
+                 env: &[(&str, &str)],
+                 expect: Result<(u64, u64, CountFrom), &str>| {
+        let out = dir.join(case);
+        let _ = std::fs::remove_dir_all(&out);
+        std::fs::create_dir_all(&out).unwrap();
+        for f in files {
+            std::fs::write(out.join(f), "").unwrap();
+        }
+        let lookup = |name: &str| {
+            env.iter()
+                .find(|(k, _)| *k == name)
+                .map(|(_, v)| v.to_string())
+        };
+        let got = slurm::shard(&lookup, &out);
+        match (got, expect) {
+            (Ok(g), Ok((shard, shards, from))) => assert_eq!(
+                g,
+                SlurmShard {
+                    shard,
+                    shards,
+                    from
+                },
+                "{case}"
+            ),
+            (Err(e), Err(want)) => {
+                assert!(e.downcast_ref::<InputError>().is_some(), "{case}: {e}");
+                let m = e.to_string();
+                assert!(
+                    m.starts_with("--shard slurm: ") && m.contains(want),
+                    "{case}: {m:?} should contain {want:?}"
+                );
+                assert!(!m.contains('\n'), "{case}: one line: {m:?}");
+            }
+            (got, want) => panic!("{case}: got {got:?}, expected {want:?}"),
+        }
+    };
+    const ID: &str = "SLURM_ARRAY_TASK_ID";
+    const COUNT: &str = "SLURM_ARRAY_TASK_COUNT";
+    const MIN: &str = "SLURM_ARRAY_TASK_MIN";
+    const MAX: &str = "SLURM_ARRAY_TASK_MAX";
+    use CountFrom::{Array, Directory};
+
+    // A first run: the array 0-(N-1) gives the count.
+    fn array(id: &str) -> [(&'static str, &str); 4] {
+        [(ID, id), (COUNT, "4"), (MIN, "0"), (MAX, "3")]
+    }
+    check("first", &[], &array("2"), Ok((2, 4, Array)));
+    check("first-0", &[], &array("0"), Ok((0, 4, Array)));
+    check("first-last", &[], &array("3"), Ok((3, 4, Array)));
+    check(
+        "one-task",
+        &[],
+        &[(ID, "0"), (COUNT, "1"), (MIN, "0"), (MAX, "0")],
+        Ok((0, 1, Array)),
+    );
+    check(
+        "count-only",
+        &[],
+        &[(ID, "1"), (COUNT, "4")],
+        Ok((1, 4, Array)),
+    );
+    check("max-only", &[], &[(ID, "3"), (MAX, "3")], Ok((3, 4, Array)));
+    check(
+        "spaces",
+        &[],
+        &[(ID, " 2 "), (COUNT, "4 ")],
+        Ok((2, 4, Array)),
+    );
+    // Files that are not shard files do not count.
+    check(
+        "other-files",
+        &[
+            "manifest.json",
+            "report.json",
+            "shard-1-of-4.json",
+            ".shard-1-of-4.jsonl.tmp~",
+        ],
+        &array("1"),
+        Ok((1, 4, Array)),
+    );
+    check(
+        "no-id",
+        &[],
+        &[(COUNT, "4")],
+        Err("SLURM_ARRAY_TASK_ID is not set: not a task of a Slurm job array"),
+    );
+    check("no-env", &[], &[], Err("SLURM_ARRAY_TASK_ID is not set"));
+    check(
+        "bad-id",
+        &[],
+        &[(ID, "two"), (COUNT, "4")],
+        Err("SLURM_ARRAY_TASK_ID=\"two\" is not a number"),
+    );
+    check(
+        "negative-id",
+        &[],
+        &[(ID, "-1"), (COUNT, "4")],
+        Err("SLURM_ARRAY_TASK_ID=\"-1\" is not a number"),
+    );
+    check(
+        "empty-id",
+        &[],
+        &[(ID, ""), (COUNT, "4")],
+        Err("SLURM_ARRAY_TASK_ID=\"\" is not a number"),
+    );
+    check(
+        "bad-count",
+        &[],
+        &[(ID, "1"), (COUNT, "4x")],
+        Err("SLURM_ARRAY_TASK_COUNT=\"4x\" is not a number"),
+    );
+    check(
+        "bad-max",
+        &[],
+        &[(ID, "1"), (MAX, "3\n4")],
+        Err("SLURM_ARRAY_TASK_MAX=\"3\\n4\" is not a number"),
+    );
+    check(
+        "no-count",
+        &[],
+        &[(ID, "1"), (MIN, "0")],
+        Err("neither SLURM_ARRAY_TASK_COUNT nor SLURM_ARRAY_TASK_MAX is set"),
+    );
+    check(
+        "zero-count",
+        &[],
+        &[(ID, "0"), (COUNT, "0")],
+        Err("SLURM_ARRAY_TASK_COUNT=0: an array of no task"),
+    );
+    check(
+        "not-from-0",
+        &[],
+        &[(ID, "1"), (COUNT, "3"), (MIN, "1"), (MAX, "3")],
+        Err("the array starts at SLURM_ARRAY_TASK_MIN=1"),
+    );
+    // --array=0-6:2 or 0,2,4,6: four tasks, but not shards 0 to 3.
+    check(
+        "step",
+        &[],
+        &[(ID, "2"), (COUNT, "4"), (MIN, "0"), (MAX, "6")],
+        Err("the array is not 0-(N-1): SLURM_ARRAY_TASK_COUNT=4 tasks but SLURM_ARRAY_TASK_MAX=6"),
+    );
+    check(
+        "outside",
+        &[],
+        &[(ID, "5"), (COUNT, "4"), (MIN, "0"), (MAX, "3")],
+        Err(
+            "SLURM_ARRAY_TASK_ID=5 is outside the array (SLURM_ARRAY_TASK_MIN=0, SLURM_ARRAY_TASK_MAX=3)",
+        ),
+    );
+    check(
+        "id-past-count",
+        &[],
+        &[(ID, "4"), (COUNT, "4")],
+        Err("SLURM_ARRAY_TASK_ID=4 is not a shard of 4 (0 to 3)"),
+    );
+
+    // A rerun: the shard files' count, whatever the rerun array's size.
+    let of4 = ["manifest.json", "shard-0-of-4.jsonl", "shard-2-of-4.jsonl"];
+    let rerun = |id, min, max, count| [(ID, id), (MIN, min), (MAX, max), (COUNT, count)];
+    for (case, vars, expect) in [
+        (
+            "rerun-one",
+            rerun("1", "1", "1", "1"),
+            Ok((1, 4, Directory)),
+        ),
+        (
+            "rerun-list",
+            rerun("3", "1", "3", "2"),
+            Ok((3, 4, Directory)),
+        ),
+        (
+            "rerun-first",
+            rerun("0", "0", "1", "2"),
+            Ok((0, 4, Directory)),
+        ),
+        // The whole array again, or a task of a first run whose others
+        // have started: the array and the files agree.
+        ("rerun-all", rerun("2", "0", "3", "4"), Ok((2, 4, Array))),
+        (
+            "rerun-past",
+            rerun("5", "5", "5", "1"),
+            Err("SLURM_ARRAY_TASK_ID=5 is not a shard of 4, the count of the shard files in"),
+        ),
+        (
+            "rerun-grown",
+            rerun("0", "0", "7", "8"),
+            Err("SLURM_ARRAY_TASK_MAX=7 is not a shard of 4, the count of the shard files in"),
+        ),
+    ] {
+        check(case, &of4, &vars, expect);
+    }
+    check(
+        "two-counts",
+        &["shard-0-of-2.jsonl", "shard-1-of-4.jsonl"],
+        &array("1"),
+        Err("holds shard files of several counts (2, 4), so the shard count is not known"),
+    );
+    // An output directory that does not exist yet is a first run; one
+    // under a file cannot be read.
+    let lookup = |name: &str| {
+        array("1")
+            .iter()
+            .find(|(k, _)| *k == name)
+            .map(|(_, v)| v.to_string())
+    };
+    assert_eq!(
+        slurm::shard(&lookup, &dir.join("not-yet/out"))
+            .unwrap()
+            .from,
+        Array
+    );
+    std::fs::write(dir.join("a-file"), "").unwrap();
+    let e = slurm::shard(&lookup, &dir.join("a-file/out")).unwrap_err();
+    assert!(e.downcast_ref::<InputError>().is_some());
+    assert!(e.to_string().contains("a-file/out: cannot read"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
