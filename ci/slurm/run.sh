@@ -41,7 +41,7 @@ fi
 dir=$(mktemp -d /tmp/hmcvt-slurm.XXXXXX)
 chmod 755 "$dir"
 mkdir -p "$dir/munge" "$dir/state" "$dir/spool" "$dir/log"
-chmod 700 "$dir/munge"
+chmod 755 "$dir/munge"
 pids=()
 names=()
 started=0
@@ -53,6 +53,7 @@ cleanup() {
   status=$?
   set +e
   trap - EXIT INT TERM
+  trap '' PIPE # a closed stderr must not stop the cleanup half-way
   if [ "$started" = 1 ]; then
     local left
     left=$(squeue -h -o %A 2> /dev/null)

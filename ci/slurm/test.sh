@@ -26,6 +26,12 @@ t_start=$(date +%s)
 say() { echo "slurm-test: $*" >&2; }
 fail() {
   echo "slurm-test: FAILED: $*" >&2
+  local f
+  for f in "${work:-/nonexistent}"/logs/*.out "${work:-/nonexistent}"/slurm-*.out; do
+    [ -f "$f" ] || continue
+    echo "--- last lines of the job log $(basename "$f")" >&2
+    tail -n 5 "$f" >&2
+  done
   exit 1
 }
 
