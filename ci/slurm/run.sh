@@ -32,10 +32,12 @@ done
 if [ "$missing" = 1 ]; then
   command -v apt-get > /dev/null || die "Slurm is not installed and there is no apt-get to install it"
   log "installing slurm-wlm and munge (apt-get)"
+  t_install=$(date +%s)
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq || die "apt-get update failed"
   apt-get install -y -qq --no-install-recommends slurm-wlm munge > /dev/null ||
     die "apt-get install slurm-wlm munge failed"
+  log "installed $(dpkg-query -W -f '${Version}' slurmctld) in $(($(date +%s) - t_install)) s"
 fi
 
 dir=$(mktemp -d /tmp/hmcvt-slurm.XXXXXX)
@@ -49,6 +51,7 @@ status=1
 
 # Stops what this script started, newest first: the jobs still queued or
 # running (so no slurmstepd outlives slurmd), then the daemons by pid.
+# shellcheck disable=SC2317 # called by the EXIT trap
 cleanup() {
   status=$?
   set +e
@@ -58,7 +61,7 @@ cleanup() {
     local left
     left=$(squeue -h -o %A 2> /dev/null)
     if [ -n "$left" ]; then
-      log "cancelling what is left in the queue: $(echo $left)"
+      log "cancelling what is left in the queue: ${left//$'\n'/ }"
       # shellcheck disable=SC2086
       scancel $left
       for _ in $(seq 1 150); do
