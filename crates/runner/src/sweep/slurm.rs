@@ -125,7 +125,7 @@ pub fn shard(env: &dyn Fn(&str) -> Option<String>, dir: &Path) -> anyhow::Result
             })
         }
         (Some(_), Some(_)) => Err(input(format!(
-            "--shard slurm: {} holds shard files of several counts ({}), so the shard count is not known; merge them apart or use --shard I/N",
+            "--shard slurm: {} holds shard files of several counts ({}), so the shard count is not known; move the files of the other counts away, or use --shard I/N",
             dir.display(),
             counts
                 .iter()
