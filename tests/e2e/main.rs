@@ -7,6 +7,7 @@ mod analyze;
 mod array;
 mod calibrate;
 mod design;
+mod docs;
 mod errors;
 mod indices;
 mod reproduce;
