@@ -58,23 +58,21 @@ pub fn simulate_all(
     options: &SimOptions,
     jobs: usize,
 ) -> anyhow::Result<Vec<Result<Outcome, String>>> {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
     let bar = progress(plans.len() as u64, &loaded.design.name);
-    let results = pool.install(|| {
-        plans
-            .par_iter()
-            .map(|plan| {
-                let r = hmcvt_sim::simulate_with(
-                    &loaded.transmission,
-                    &shift_of(loaded, plan),
-                    options,
-                )
-                .map_err(|e| e.to_string());
-                bar.inc(1);
-                r
-            })
-            .collect()
-    });
+    let one = |plan: &RunPlan| {
+        let r = hmcvt_sim::simulate_with(&loaded.transmission, &shift_of(loaded, plan), options)
+            .map_err(|e| e.to_string());
+        bar.inc(1);
+        r
+    };
+    // One job runs in the caller's thread (a calibration fans designs out
+    // itself and must not start a pool per evaluation).
+    let results = if jobs == 1 {
+        plans.iter().map(one).collect()
+    } else {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
+        pool.install(|| plans.par_iter().map(one).collect())
+    };
     bar.finish_and_clear();
     Ok(results)
 }
@@ -82,14 +80,20 @@ pub fn simulate_all(
 /// A progress bar of `len` runs on stderr, hidden when stderr is not a
 /// terminal.
 pub fn progress(len: u64, name: &str) -> ProgressBar {
+    progress_of(len, name, "runs")
+}
+
+/// A progress bar of `len` items called `unit` (`runs`, `evaluations`) on
+/// stderr with a message after it, hidden when stderr is not a terminal.
+pub fn progress_of(len: u64, name: &str, unit: &str) -> ProgressBar {
     if !std::io::stderr().is_terminal() {
         return ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::hidden());
     }
     let bar = ProgressBar::new(len);
     // No colour codes in the template, so NO_COLOR needs no special case.
-    if let Ok(style) =
-        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} runs {elapsed}")
-    {
+    if let Ok(style) = ProgressStyle::with_template(&format!(
+        "{{prefix}} [{{bar:30}}] {{pos}}/{{len}} {unit} {{elapsed}} {{msg}}"
+    )) {
         bar.set_style(style.progress_chars("=> "));
     }
     bar.set_prefix(name.to_string());

@@ -308,7 +308,7 @@ pub fn command(args: &CalibrateArgs) -> anyhow::Result<String> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("calibration").join(&cal.file.name));
     let budget = args.evaluations.unwrap_or(cal.file.budget.evaluations);
-    let bar = crate::execute::progress(budget as u64, &cal.file.name);
+    let bar = crate::execute::progress_of(budget as u64, &cal.file.name, "evaluations");
     let progress = |n: usize, best: f64| {
         bar.set_position(n as u64);
         bar.set_message(format!("best loss {best:.4}"));
