@@ -5,13 +5,13 @@ use std::path::PathBuf;
 
 use crate::{hmcvt, ok, root};
 
-/// Every shipped design, as `designs/<file>.json` (the reference
-/// transmission is no design).
+/// Every shipped design, as `designs/<file>.json` (the transmission files,
+/// `hmcvt-*.json`, are no designs).
 fn shipped() -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(root().join("designs"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".json") && n != "hmcvt-reference.json")
+        .filter(|n| n.ends_with(".json") && !n.starts_with("hmcvt-"))
         .map(|n| format!("designs/{n}"))
         .collect();
     v.sort();

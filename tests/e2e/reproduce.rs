@@ -155,7 +155,8 @@ fn every_report_validates_against_its_schema_and_the_schemas_are_current() {
     for entry in std::fs::read_dir(root().join("designs")).unwrap() {
         let p = entry.unwrap().path();
         let name = p.file_name().unwrap().to_string_lossy().into_owned();
-        if p.extension().is_some_and(|e| e == "json") && name != "hmcvt-reference.json" {
+        // Transmission files (`hmcvt-*.json`) are no designs.
+        if p.extension().is_some_and(|e| e == "json") && !name.starts_with("hmcvt-") {
             let text = std::fs::read_to_string(&p).unwrap();
             let kind = if text.contains("\"continuous\"") {
                 "continuous-design"

@@ -13,7 +13,6 @@ use crate::energy::EnergyBalance;
 use crate::error::{Result, SimError, check};
 use crate::indices::ShiftIndices;
 use crate::integrate::Dopri5;
-use crate::mode::Mode;
 use crate::model::Model;
 use crate::options::SimOptions;
 use crate::run::{self, ModeChange, RunStats, Scenario, WindowSpec};
@@ -143,8 +142,8 @@ pub fn simulate_continuous(
         }
         let t_j = run_spec.start_s + j as f64 * run_spec.stage_s;
         let t_sw = t_j + run_spec.stage_s;
-        let mf = Mode::new(&model, steady::range_key(&model, w[0]))?;
-        let mt = Mode::new(&model, steady::range_key(&model, w[1]))?;
+        let mf = steady::range_mode(&model, w[0])?;
+        let mt = steady::range_mode(&model, w[1])?;
         let e_sync = steady::synchronous_e_in(&model, (w[0], &mf), (w[1], &mt), c)?;
         knots.extend([
             (t_j, e_in),

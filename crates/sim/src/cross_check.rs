@@ -47,10 +47,7 @@ fn a_phase_of_a_real_shift_agrees_with_differential_equations() {
         },
     )
     .unwrap();
-    let lay = Layout {
-        n: model.n_bodies(),
-        nc: model.clutches.len(),
-    };
+    let lay = Layout::of(&model);
     let n = lay.n;
     let mut y0 = vec![0.0; lay.dim()];
     y0[..n].copy_from_slice(&s0.speeds_rad_s);

@@ -70,6 +70,7 @@
 pub mod integrate;
 
 mod clutch;
+mod compliance;
 pub mod condition;
 pub mod conditions;
 mod continuous;

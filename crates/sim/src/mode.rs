@@ -55,6 +55,10 @@ pub struct Mode {
     pub reactions: Vec<Option<Vec<f64>>>,
     /// The same for the held load (torque from ground on the load body).
     pub load_reaction: Option<Vec<f64>>,
+    /// Only in a [`Mode::rigid`] mode: for each compliance, the row giving
+    /// the torque `T` it carries as a rigid joint (`None` when its row was
+    /// dependent); empty otherwise.
+    pub compliance_reactions: Vec<Option<Vec<f64>>>,
     /// Orthonormal basis of the null space (the free motions), `dof`
     /// vectors of length n.
     pub null: Vec<Vec<f64>>,
@@ -149,8 +153,21 @@ pub fn check_couplings(model: &Model) -> Result<()> {
 }
 
 impl Mode {
-    /// Builds the mode `key` of `model`.
+    /// Builds the mode `key` of `model`. Compliances are force elements: the
+    /// bodies they join stay separate degrees of freedom.
     pub fn new(model: &Model, key: ModeKey) -> Result<Self> {
+        Self::build(model, key, false)
+    }
+
+    /// The mode `key` with every compliance as a rigid joint (rows after the
+    /// sleeves): the kinematics of a steady state, where no compliance
+    /// twists. The same as [`Mode::new`] for a transmission without
+    /// compliances.
+    pub fn rigid(model: &Model, key: ModeKey) -> Result<Self> {
+        Self::build(model, key, true)
+    }
+
+    fn build(model: &Model, key: ModeKey, rigid: bool) -> Result<Self> {
         let n = model.n_bodies();
         let mut rows = coupling_rows(model);
         for (i, s) in model.sleeves.iter().enumerate() {
@@ -160,6 +177,10 @@ impl Mode {
                 r[s.b.0] -= s.b.1;
                 rows.push(r);
             }
+        }
+        let first_compliance = rows.len();
+        if rigid {
+            rows.extend(model.compliances.iter().map(|c| c.row(n)));
         }
         let fixed = rows.len();
         for &c in &key.locked {
@@ -253,6 +274,19 @@ impl Mode {
         } else {
             None
         };
+        // A rigid compliance row carries λ on the bodies as λ/ratio_A and
+        // −λ/ratio_B; the element's torque T acts −T/ratio_A, +T/ratio_B.
+        let compliance_reactions = if rigid {
+            (0..model.compliances.len())
+                .map(|ci| {
+                    kept.iter()
+                        .position(|&k| k == first_compliance + ci)
+                        .map(|r| (0..n).map(|c| -lmat[(r, c)]).collect())
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         let blocks = row_blocks(&projection, n);
         let spans_clutch = model
             .clutches
@@ -272,6 +306,7 @@ impl Mode {
             impact,
             reactions,
             load_reaction,
+            compliance_reactions,
             null,
             basis,
             n,
@@ -310,6 +345,15 @@ impl Mode {
     #[inline]
     pub fn reaction(&self, li: usize, tau: &[f64]) -> f64 {
         self.reactions[li].as_ref().map_or(0.0, |r| dot(r, tau))
+    }
+
+    /// Torque `T` of compliance `i` as a rigid joint of a [`Mode::rigid`]
+    /// mode (0 when its row was dependent or the mode is not rigid).
+    pub fn compliance_torque(&self, i: usize, tau: &[f64]) -> f64 {
+        self.compliance_reactions
+            .get(i)
+            .and_then(|r| r.as_ref())
+            .map_or(0.0, |r| dot(r, tau))
     }
 
     /// Torque from ground on the held load body (0 when not held).

@@ -1,6 +1,7 @@
 //! A checked transmission in SI units, with names resolved to indices.
 
 use crate::clutch::ClutchModel;
+use crate::compliance::ComplianceModel;
 use crate::engine::EngineModel;
 use crate::error::{Result, SimError, check};
 use crate::hydrostatic::HydroModel;
@@ -41,6 +42,22 @@ pub struct RangeModel {
     pub sleeves: u64,
 }
 
+/// Where the output torque (index II) is measured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Transducer {
+    /// Between the output body and the load rigidly fixed to it
+    /// (`load.body == shafts.output`): `T_o = d·T_load + J_load·dω_o/dt`.
+    Load,
+    /// In the compliance joining the output body to the load body: the
+    /// torque the output body delivers into it.
+    Compliance(usize),
+    /// Any other layout (the load body rigidly geared to the output, or
+    /// several elements between them): the torque delivered into the load
+    /// body, `d·T_load + J_body·dω_load/dt` with the load body's whole
+    /// inertia.
+    LoadBody,
+}
+
 /// The whole model.
 #[derive(Debug, Clone)]
 pub struct Model {
@@ -56,6 +73,10 @@ pub struct Model {
     pub clutches: Vec<ClutchModel>,
     /// Sleeves.
     pub sleeves: Vec<SleeveModel>,
+    /// Torsional compliances (force elements; each adds a twist state).
+    pub compliances: Vec<ComplianceModel>,
+    /// Where the output torque is measured.
+    pub transducer: Transducer,
     /// Hydrostatic unit.
     pub hydro: HydroModel,
     /// Engine.
@@ -221,6 +242,22 @@ impl Model {
             });
         }
 
+        let mut compliances: Vec<ComplianceModel> = Vec::new();
+        for c in &t.compliances {
+            if compliances.iter().any(|x| x.name == c.name) {
+                return Err(SimError::Duplicate {
+                    kind: "compliance",
+                    name: c.name.clone(),
+                });
+            }
+            let ctx = format!("compliance {}", c.name);
+            compliances.push(ComplianceModel::compile(
+                c,
+                side(&c.a, &ctx)?,
+                side(&c.b, &ctx)?,
+            )?);
+        }
+
         let h = &t.hydrostatic_unit;
         let pump = body(&h.pump, "hydrostatic_unit.pump")?;
         let motor = body(&h.motor, "hydrostatic_unit.motor")?;
@@ -273,11 +310,25 @@ impl Model {
             groups.push((g.clone(), idx));
         }
 
+        let output = body(&t.shafts.output, "shafts.output")?;
+        let transducer = if load.body == output {
+            Transducer::Load
+        } else {
+            compliances
+                .iter()
+                .position(|c| {
+                    (c.a.0 == output && c.b.0 == load.body)
+                        || (c.b.0 == output && c.a.0 == load.body)
+                })
+                .map_or(Transducer::LoadBody, Transducer::Compliance)
+        };
         let model = Self {
             name: t.name.clone(),
             input: body(&t.shafts.input, "shafts.input")?,
             hm_output: body(&t.shafts.hm_output, "shafts.hm_output")?,
-            output: body(&t.shafts.output, "shafts.output")?,
+            output,
+            compliances,
+            transducer,
             body_names,
             inertia,
             couplings,
@@ -320,6 +371,20 @@ impl Model {
                 name: name.to_string(),
                 context: ctx.to_string(),
             })
+    }
+
+    /// Number of compliances (twist states).
+    pub fn n_compliances(&self) -> usize {
+        self.compliances.len()
+    }
+
+    /// Energy stored in the compliances at twists `phi`, J.
+    pub fn spring_energy(&self, phi: &[f64]) -> f64 {
+        self.compliances
+            .iter()
+            .zip(phi)
+            .map(|(c, p)| c.stored_energy(*p))
+            .sum()
     }
 
     /// Kinetic energy `½·ωᵀJω`, J.

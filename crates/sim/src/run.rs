@@ -375,11 +375,8 @@ pub(crate) fn run<S: Solver>(
     ] {
         crate::error::check(|| format!("options.{what}"), v, |v| v > 0.0, "must be > 0")?;
     }
-    let lay = Layout {
-        n: model.n_bodies(),
-        nc: model.clutches.len(),
-    };
-    let (n, nc) = (lay.n, lay.nc);
+    let lay = Layout::of(model);
+    let (n, nc, nk) = (lay.n, lay.nc, lay.nk);
     let initial = steady::compute(model, sc.initial_range, sc.e0, &sc.condition)?;
     let range = &model.ranges[sc.initial_range];
     let env = Env {
@@ -394,6 +391,10 @@ pub(crate) fn run<S: Solver>(
     y[lay.dp()] = initial.delta_p_pa * 1e-5;
     y[lay.e()] = sc.e0;
     y[lay.x()] = initial.engine_torque_nm;
+    // Each compliance starts wound up to the torque it carries at rest.
+    for (i, phi) in initial.compliance_twists_rad.iter().enumerate() {
+        y[lay.twist(i)] = *phi;
+    }
     let profiles: Vec<PressureProfile> = (0..nc)
         .map(|i| {
             let p0 = if range.clutches >> i & 1 == 1 {
@@ -441,6 +442,8 @@ pub(crate) fn run<S: Solver>(
     };
     let ke0 = model.kinetic_energy(&y[..n]);
     let eh0 = model.hydro.stored_energy(y[lay.dp()] * 1e5);
+    let twists = lay.twist(0)..lay.twist(0) + nk;
+    let es0 = model.spring_energy(&y[twists.clone()]);
 
     let dt = 1.0 / opt.sample_rate_hz;
     let mut meters: Vec<IndexMeter> = sc
@@ -459,6 +462,7 @@ pub(crate) fn run<S: Solver>(
         dt_s: d,
         body_names: model.body_names.clone(),
         clutch_names: model.clutches.iter().map(|c| c.name.clone()).collect(),
+        compliance_names: model.compliances.iter().map(|c| c.name.clone()).collect(),
         rows: Vec::new(),
     });
     let mut in_band_since: Option<f64> = None;
@@ -588,7 +592,7 @@ pub(crate) fn run<S: Solver>(
                 let mut tau = [0.0; crate::system::MAX_BODIES];
                 sys.forces_into(ts, ys, Some(&mut fric), 1.0, &mut tau[..n]);
                 // Only the load body's acceleration is needed (one row of P).
-                sys.measured_torque_at(&tau[..n])
+                sys.measured_torque_at(ys, &tau[..n])
             } else {
                 f64::NAN
             };
@@ -626,7 +630,7 @@ pub(crate) fn run<S: Solver>(
                 input_rpm: ys[model.input] * RPM,
                 hm_output_rpm: ys[model.hm_output] * RPM,
                 output_rpm: ys[model.output] * RPM,
-                output_torque_nm: sys.measured_torque(&f, &acc),
+                output_torque_nm: sys.measured_torque(ys, &f, &acc),
                 engine_torque_nm: f.engine_torque,
                 e: ys[lay.e()],
                 delta_p_bar: ys[lay.dp()],
@@ -647,6 +651,13 @@ pub(crate) fn run<S: Solver>(
                     })
                     .collect(),
                 clutch_locked: (0..nc).map(|c| li_of(c).is_some()).collect(),
+                compliance_twist_rad: ys[twists.clone()].to_vec(),
+                compliance_torque_nm: model
+                    .compliances
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| c.torque(ys[lay.twist(i)], &ys[..n]))
+                    .collect(),
             });
         };
         if first {
@@ -674,6 +685,9 @@ pub(crate) fn run<S: Solver>(
             while (next_k as f64) * dt <= t1 + 1e-12 {
                 let ts = next_k as f64 * dt;
                 step.eval_range(ts, 0, &mut ys[..n_sampled]);
+                if nk > 0 {
+                    step.eval_range(ts, twists.start, &mut ys[twists.clone()]);
+                }
                 let inside = sample(ts, &ys, &sys);
                 for k in (0..fw_pending.len()).filter(|&k| inside && in_window(k, ts)) {
                     if fw_start[k].is_none() {
@@ -753,6 +767,8 @@ pub(crate) fn run<S: Solver>(
         lockup_loss_j: lockup_loss,
         kinetic_energy_change_j: model.kinetic_energy(&y[..n]) - ke0,
         hydraulic_energy_change_j: model.hydro.stored_energy(y[lay.dp()] * 1e5) - eh0,
+        damping_loss_j: (0..nk).map(|i| y[lay.w_damping(i)] * 1e3).sum(),
+        spring_energy_change_j: model.spring_energy(&y[twists.clone()]) - es0,
         residual_j: 0.0,
     };
     energy.residual_j = energy.engine_work_j
@@ -761,7 +777,9 @@ pub(crate) fn run<S: Solver>(
         - energy.leakage_loss_j
         - energy.lockup_loss_j
         - energy.kinetic_energy_change_j
-        - energy.hydraulic_energy_change_j;
+        - energy.hydraulic_energy_change_j
+        - energy.damping_loss_j
+        - energy.spring_energy_change_j;
     let windows = meters
         .iter()
         .enumerate()

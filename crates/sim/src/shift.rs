@@ -243,8 +243,8 @@ fn scenario(model: &Model, shift: &Shift, opt: &SimOptions) -> Result<(Scenario,
     let last = times.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     // The two ranges' modes, built once for the synchronous e, the steady
     // state and the gearing of index III.
-    let mf = Mode::new(model, steady::range_key(model, from))?;
-    let mt = Mode::new(model, steady::range_key(model, to))?;
+    let mf = steady::range_mode(model, from)?;
+    let mt = steady::range_mode(model, to)?;
     let e = match shift.e {
         Some(e) => finite(|| "shift.e".into(), e)?,
         None => steady::synchronous_e_in(model, (from, &mf), (to, &mt), &shift.condition)?,

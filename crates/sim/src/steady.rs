@@ -11,6 +11,12 @@
 //!
 //! One LU solve. The synchronous `e` of a shift is where the two ranges'
 //! steady output speeds meet (bracketed, then Illinois regula falsi).
+//!
+//! A compliance transmits its torque with zero twist rate, so in a steady
+//! state it acts as a rigid joint ([`Mode::rigid`]): the speeds follow as
+//! if the drivetrain were rigid, and the torque `T` it carries — the
+//! constraint torque of its row — gives its twist `φ0 = T/k`, from which a
+//! shift starts at rest in equilibrium.
 
 use crate::condition::OperatingCondition;
 use crate::error::{Result, SimError};
@@ -40,11 +46,22 @@ pub struct SteadyState {
     pub output_torque_nm: f64,
     /// Torque of each engaged clutch (on its member A), N·m, by name.
     pub clutch_torques_nm: Vec<(String, f64)>,
+    /// Torque `T` of each compliance, N·m, by name (transmission order).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub compliance_torques_nm: Vec<(String, f64)>,
+    /// Twist `φ0 = T/k` of each compliance, rad (transmission order).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub compliance_twists_rad: Vec<f64>,
     /// Direction of travel (+1 / −1) the load opposes.
     pub direction: f64,
 }
 
 const RPM: f64 = 30.0 / std::f64::consts::PI;
+
+/// The range's steady kinematics: its mode with the compliances rigid.
+pub(crate) fn range_mode(model: &Model, range: usize) -> Result<Mode> {
+    Mode::rigid(model, range_key(model, range))
+}
 
 /// The range's mode: its sleeves and clutches (index order).
 pub(crate) fn range_key(model: &Model, range: usize) -> ModeKey {
@@ -140,11 +157,11 @@ pub(crate) fn compute(
     e: f64,
     cond: &OperatingCondition,
 ) -> Result<SteadyState> {
-    let mode = Mode::new(model, range_key(model, range))?;
+    let mode = range_mode(model, range)?;
     compute_in(model, range, &mode, e, cond)
 }
 
-/// [`compute`] with the range's mode already built.
+/// [`compute`] with the range's mode ([`range_mode`]) already built.
 pub(crate) fn compute_in(
     model: &Model,
     range: usize,
@@ -210,6 +227,18 @@ pub(crate) fn compute_in(
         }
         clutch_torques.push((c.name.clone(), t));
     }
+    let compliance_torques: Vec<(String, f64)> = model
+        .compliances
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c.name.clone(), mode.compliance_torque(i, &tau)))
+        .collect();
+    let twists = model
+        .compliances
+        .iter()
+        .zip(&compliance_torques)
+        .map(|(c, (_, t))| c.twist_for(*t))
+        .collect();
     Ok(SteadyState {
         range: name,
         e,
@@ -220,6 +249,8 @@ pub(crate) fn compute_in(
         delta_p_pa: dp,
         engine_torque_nm: te,
         clutch_torques_nm: clutch_torques,
+        compliance_torques_nm: compliance_torques,
+        compliance_twists_rad: twists,
         direction: dir,
     })
 }
@@ -231,10 +262,7 @@ pub(crate) fn synchronous_e(
     to: usize,
     cond: &OperatingCondition,
 ) -> Result<f64> {
-    let (mf, mt) = (
-        Mode::new(model, range_key(model, from))?,
-        Mode::new(model, range_key(model, to))?,
-    );
+    let (mf, mt) = (range_mode(model, from)?, range_mode(model, to)?);
     synchronous_e_in(model, (from, &mf), (to, &mt), cond)
 }
 

@@ -3,7 +3,10 @@
 //! State layout (see [`Layout`]): body speeds ω (rad/s), loop pressure Δp
 //! (bar, so one absolute tolerance suits every component), displacement
 //! ratio e, governor integrator x (N·m), then the energy quadratures in kJ:
-//! engine work, load work, leakage loss, and friction work per clutch.
+//! engine work, load work, leakage loss, and friction work per clutch; last,
+//! only when the transmission has compliances, the twist φ of each (rad)
+//! and the damping loss of each (kJ). Without compliances the layout is the
+//! rigid model's, bit for bit.
 //!
 //! Within a phase the locked set, the slip directions and the governor
 //! branch are fixed, the clamping pressures and the e command are linear in
@@ -14,7 +17,7 @@
 use crate::engine::GovernorState;
 use crate::integrate::{Direction, OdeSystem};
 use crate::mode::Mode;
-use crate::model::Model;
+use crate::model::{Model, Transducer};
 
 /// Most bodies a transmission may have (stack scratch in the rhs).
 pub const MAX_BODIES: usize = 32;
@@ -26,9 +29,19 @@ pub struct Layout {
     pub n: usize,
     /// Clutches.
     pub nc: usize,
+    /// Compliances.
+    pub nk: usize,
 }
 
 impl Layout {
+    /// The layout of `model`'s state.
+    pub fn of(model: &Model) -> Self {
+        Self {
+            n: model.n_bodies(),
+            nc: model.clutches.len(),
+            nk: model.n_compliances(),
+        }
+    }
     /// Δp, bar.
     pub fn dp(&self) -> usize {
         self.n
@@ -57,9 +70,17 @@ impl Layout {
     pub fn w_friction(&self, i: usize) -> usize {
         self.n + 6 + i
     }
+    /// Twist of compliance `i`, rad.
+    pub fn twist(&self, i: usize) -> usize {
+        self.n + 6 + self.nc + i
+    }
+    /// Damping loss of compliance `i`, kJ.
+    pub fn w_damping(&self, i: usize) -> usize {
+        self.n + 6 + self.nc + self.nk + i
+    }
     /// State length.
     pub fn dim(&self) -> usize {
-        self.n + 6 + self.nc
+        self.n + 6 + self.nc + 2 * self.nk
     }
 }
 
@@ -124,10 +145,7 @@ pub struct Forces {
 impl PhaseSystem<'_> {
     /// State layout.
     pub fn layout(&self) -> Layout {
-        Layout {
-            n: self.model.n_bodies(),
-            nc: self.model.clutches.len(),
-        }
+        Layout::of(self.model)
     }
 
     /// Clamping pressure of clutch `i` at `t`, Pa.
@@ -199,6 +217,9 @@ impl PhaseSystem<'_> {
                 }
             }
         }
+        for (i, c) in m.compliances.iter().enumerate() {
+            c.apply(c.torque(y[lay.twist(i)], w), tau);
+        }
         te
     }
 
@@ -231,27 +252,40 @@ impl PhaseSystem<'_> {
             .accelerations(&f.tau[..self.model.n_bodies()], out);
     }
 
-    /// Shaft torque at the transducer, N·m.
-    pub fn measured_torque(&self, f: &Forces, acc: &[f64]) -> f64 {
+    /// Shaft torque at the transducer at state `y`, N·m, with the
+    /// accelerations `acc` already computed.
+    pub fn measured_torque(&self, y: &[f64], f: &Forces, acc: &[f64]) -> f64 {
         let m = self.model;
-        if self.load_held {
-            -self.mode.load_reaction(&f.tau[..m.n_bodies()])
-        } else {
-            m.load
-                .measured_torque(self.travel, self.t_load, acc[m.load.body])
+        match m.transducer {
+            Transducer::Load if !self.load_held => {
+                m.load
+                    .measured_torque(self.travel, self.t_load, acc[m.load.body])
+            }
+            _ => self.measured_torque_at(y, &f.tau[..m.n_bodies()]),
         }
     }
 
-    /// [`PhaseSystem::measured_torque`] from the body torques `tau`,
-    /// computing only the load body's acceleration (the sampling hot path).
+    /// Shaft torque at the transducer at state `y`, N·m, from the body
+    /// torques `tau` (computing at most the load body's acceleration: the
+    /// sampling hot path). See [`Transducer`].
     #[inline]
-    pub fn measured_torque_at(&self, tau: &[f64]) -> f64 {
+    pub fn measured_torque_at(&self, y: &[f64], tau: &[f64]) -> f64 {
         let m = self.model;
-        if self.load_held {
-            -self.mode.load_reaction(tau)
-        } else {
-            let acc = self.mode.acceleration_of(m.load.body, tau);
-            m.load.measured_torque(self.travel, self.t_load, acc)
+        match m.transducer {
+            Transducer::Compliance(i) => {
+                let c = &m.compliances[i];
+                let t = c.torque(y[self.layout().twist(i)], &y[..m.n_bodies()]);
+                -c.torque_on(m.output, t)
+            }
+            _ if self.load_held => -self.mode.load_reaction(tau),
+            Transducer::Load => {
+                let acc = self.mode.acceleration_of(m.load.body, tau);
+                m.load.measured_torque(self.travel, self.t_load, acc)
+            }
+            Transducer::LoadBody => {
+                let acc = self.mode.acceleration_of(m.load.body, tau);
+                m.load.measured_torque(self.travel, self.t_load, 0.0) + m.inertia[m.load.body] * acc
+            }
         }
     }
 
@@ -274,7 +308,8 @@ impl OdeSystem for PhaseSystem<'_> {
         let mut tau = [0.0; MAX_BODIES];
         // Friction powers go straight into their quadratures, in kW.
         let (head, fric) = dydt.split_at_mut(lay.w_friction(0));
-        let te = self.forces_into(t, y, Some(&mut fric[..lay.nc]), 1e-3, &mut tau[..n]);
+        let (fric, tail) = fric.split_at_mut(lay.nc);
+        let te = self.forces_into(t, y, Some(fric), 1e-3, &mut tau[..n]);
         self.mode.accelerations(&tau[..n], &mut head[..n]);
         let w = &y[..n];
         let h = &m.hydro;
@@ -295,6 +330,12 @@ impl OdeSystem for PhaseSystem<'_> {
             -m.load.torque(self.travel, self.t_load) * w[m.load.body] * 1e-3
         };
         head[lay.w_leak()] = h.leakage_power(dp) * 1e-3;
+        // Twist rates, then damping losses in kW (empty when rigid).
+        let (rates, losses) = tail.split_at_mut(lay.nk);
+        for ((c, r), l) in m.compliances.iter().zip(rates).zip(losses) {
+            *r = c.twist_rate(w);
+            *l = c.damping_power(w) * 1e-3;
+        }
     }
 
     fn event_count(&self) -> usize {

@@ -31,6 +31,12 @@ pub struct TraceRow {
     pub clutch_torque_nm: Vec<f64>,
     /// Whether each clutch is locked.
     pub clutch_locked: Vec<bool>,
+    /// Twist per compliance, rad (empty in a rigid drivetrain).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub compliance_twist_rad: Vec<f64>,
+    /// Torque `T = k·φ + d·dφ/dt` per compliance, N·m.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub compliance_torque_nm: Vec<f64>,
 }
 
 /// A sampled trace.
@@ -42,6 +48,9 @@ pub struct Trace {
     pub body_names: Vec<String>,
     /// Clutch names (columns of the clutch vectors).
     pub clutch_names: Vec<String>,
+    /// Compliance names (columns of the compliance vectors).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub compliance_names: Vec<String>,
     /// Rows in time order.
     pub rows: Vec<TraceRow>,
 }

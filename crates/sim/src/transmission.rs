@@ -44,6 +44,10 @@ pub struct Transmission {
     /// Dog-clutch engagement sleeves (never slip; changed only in neutral).
     #[serde(default)]
     pub sleeves: Vec<Sleeve>,
+    /// Elastic couplings (torsional spring and damper in parallel) between
+    /// two bodies; none in a rigid drivetrain.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub compliances: Vec<Compliance>,
     /// The pump-controlled motor.
     pub hydrostatic_unit: HydrostaticUnit,
     /// The engine and its governor.
@@ -202,6 +206,28 @@ pub struct Sleeve {
     pub a: Side,
     /// Side B.
     pub b: Side,
+}
+
+/// A torsional spring–damper between two members (Modelica / SimulationX
+/// `SpringDamper`): twist `φ` of member A relative to member B,
+/// `dφ/dt = ω_A,member − ω_B,member`, torque `T = k·φ + d·dφ/dt` acting `−T`
+/// on member A and `+T` on member B (see `compliance.rs`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Compliance {
+    /// Name (`driveline`, ...).
+    pub name: String,
+    /// Side A (`ω_body = ratio · ω_member`, as for clutches).
+    pub a: Side,
+    /// Side B.
+    pub b: Side,
+    /// Torsional stiffness k between the members, N·m/rad (> 0).
+    pub stiffness_nm_per_rad: f64,
+    /// Viscous damping d between the members, N·m·s/rad (≥ 0).
+    pub damping_nm_s_per_rad: f64,
+    /// Free text: where the numbers come from.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub note: String,
 }
 
 /// The pump-controlled motor: `(V/βe)·dΔp/dt = e·D·ω_P − D·ω_M − C_l·Δp`.

@@ -154,7 +154,8 @@ fn every_shipped_design_is_tested() {
     let mut on_disk: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".json") && n != "hmcvt-reference.json")
+        // Transmission files (`hmcvt-*.json`) are no designs.
+        .filter(|n| n.ends_with(".json") && !n.starts_with("hmcvt-"))
         .map(|n| format!("designs/{n}"))
         .collect();
     on_disk.sort();

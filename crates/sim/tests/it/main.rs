@@ -1,6 +1,7 @@
 //! Integration tests of hmcvt-sim.
 
 mod common;
+mod compliance;
 mod conditions;
 mod continuous;
 mod convergence;
