@@ -1,5 +1,6 @@
 //! One F2(N)→F3(P) and one F(H)→F1(P) shift of the reference transmission
-//! (release build, one core): time per shift, and the solver work.
+//! and of `designs/hmcvt-compliant.json` (release build, one core): time per
+//! shift, and the solver work.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hmcvt_sim::{OperatingCondition, Shift, Transmission, simulate};
@@ -25,9 +26,17 @@ fn shifts() -> [(&'static str, Shift); 2] {
 }
 
 fn bench(c: &mut Criterion) {
-    let t = Transmission::reference();
+    let compliant = Transmission::from_json(include_str!("../../../designs/hmcvt-compliant.json"))
+        .expect("the compliant transmission parses");
+    for (model, t) in [("", Transmission::reference()), (" compliant", compliant)] {
+        bench_one(c, model, &t);
+    }
+}
+
+fn bench_one(c: &mut Criterion, model: &str, t: &Transmission) {
     for (name, shift) in shifts() {
-        let o = simulate(&t, &shift).expect("the benchmark shift runs");
+        let name = format!("{name}{model}");
+        let o = simulate(t, &shift).expect("the benchmark shift runs");
         eprintln!(
             "{name}: {:.2} s simulated, {} phases, {} steps ({} rejected), {} rhs evaluations, {} events",
             o.end_s - o.start_s,
@@ -37,8 +46,8 @@ fn bench(c: &mut Criterion) {
             o.stats.rhs_evals,
             o.stats.events
         );
-        c.bench_function(name, |b| {
-            b.iter(|| simulate(black_box(&t), black_box(&shift)).unwrap())
+        c.bench_function(&name, |b| {
+            b.iter(|| simulate(black_box(t), black_box(&shift)).unwrap())
         });
     }
 }

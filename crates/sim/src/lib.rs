@@ -23,6 +23,14 @@
 //!   momentum-keeping projection at a lock-up. Redundant constraints (a
 //!   tie-up) are dropped deterministically, never inverted. The study's 37
 //!   clutch conditions ([`clutch_conditions`]) are just locked sets.
+//! - **Torsional compliance** (optional `compliances`, SimulationX /
+//!   Modelica `SpringDamper`): a spring `k` and damper `d` between two
+//!   members, torque `T = k·φ + d·dφ/dt` on the twist `φ`, which is a state
+//!   appended after the energy quadratures (a rigid transmission keeps its
+//!   state and its bits). A force element, not a constraint: the bodies it
+//!   joins are separate degrees of freedom; in a steady state it is rigid and
+//!   wound up to `T/k`. `designs/hmcvt-compliant.json` puts the output
+//!   driveline (4 Hz) and the HM output shaft on springs.
 //! - **Stick-slip clutches** (Karnopp / Modelica `Clutch` semantics): a
 //!   slipping clutch carries `(2/3)·π·(R1³ − R2³)·Z·μ(|Δω|)·p`, against its
 //!   slip; a locked one its constraint torque up to `μ_s·K·p`.

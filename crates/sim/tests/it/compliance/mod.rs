@@ -6,6 +6,7 @@ use crate::common::{f2n_f3p, fh_f1p, rel, study};
 use hmcvt_sim::*;
 
 mod designs;
+mod transducer;
 
 const COMPLIANT: &str = include_str!("../../../../../designs/hmcvt-compliant.json");
 
