@@ -107,6 +107,45 @@ fn trace_and_plot_files() {
     assert_eq!(r["indices"], report(&[])["indices"]);
 }
 
+/// A compliant transmission's trace ends with each compliance's twist and
+/// torque; the columns before them are the rigid trace's.
+#[test]
+fn compliant_trace_has_compliance_columns() {
+    let dir = temp_dir("compliant");
+    let csv = dir.join("run.csv");
+    let r = report(&[
+        "--transmission",
+        "designs/hmcvt-compliant.json",
+        "--trace",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(r["transmission"], "hmcvt-compliant");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(header.starts_with("t_s,input_rpm,hm_output_rpm,output_rpm,output_torque_nm"));
+    assert!(
+        header.ends_with(
+            ",C8_torque_nm,driveline_twist_rad,driveline_torque_nm,hm_shaft_twist_rad,hm_shaft_torque_nm"
+        ),
+        "{header}"
+    );
+    let first: Vec<f64> = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let n = first.len();
+    // At the start the driveline carries the load torque, wound up by T/k.
+    assert!((first[n - 3] - 100.0).abs() < 1e-3, "{}", first[n - 3]);
+    assert!(
+        (first[n - 4] - 100.0 / 3000.0).abs() < 1e-6,
+        "{}",
+        first[n - 4]
+    );
+}
+
 fn simulate_error(shift: &str, at: &str, expect: &str) {
     input_error(&["simulate", "--shift", shift, "--at", at], expect);
 }

@@ -324,7 +324,7 @@ fn bad_compliances_are_typed_errors_naming_them() {
     );
     check(
         &|t| t.compliances[1].stiffness_nm_per_rad = 0.0,
-        "compliance hm shaft: stiffness_nm_per_rad = 0: must be > 0",
+        "compliance hm_shaft: stiffness_nm_per_rad = 0: must be > 0",
     );
     check(
         &|t| t.compliances[0].stiffness_nm_per_rad = -5.0,

@@ -17,7 +17,7 @@ fn traced(t: &Transmission) -> Trace {
 #[test]
 fn the_transducer_is_the_driveline_compliance() {
     let tr = traced(&compliant());
-    assert_eq!(tr.compliance_names, ["driveline", "hm shaft"]);
+    assert_eq!(tr.compliance_names, ["driveline", "hm_shaft"]);
     let mut peak: f64 = 0.0;
     for r in &tr.rows {
         // output = member A, ratio 1: the output delivers +T into it.
