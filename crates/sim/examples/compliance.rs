@@ -1,8 +1,11 @@
 //! The compliant transmission against the rigid reference: the driveline's
 //! first mode and damping ratio, and the solver work and time per shift.
 //!
-//! `cargo run --release -p hmcvt-sim --example compliance [FILE.json] [REPEATS]`
-//! (default `designs/hmcvt-compliant.json`, 5 repeats).
+//! `cargo run --release -p hmcvt-sim --example compliance [FILE.json] [REPEATS] [ONLY]`
+//! (default `designs/hmcvt-compliant.json`, 5 repeats; `ONLY` such as
+//! `F2(N)->F3(P)/rigid` runs just that shift and model, e.g. under
+//! `valgrind --tool=callgrind --toggle-collect='hmcvt_sim::shift::simulate_with_solver*'`
+//! to count instructions on a busy machine).
 
 use hmcvt_sim::{
     OperatingCondition, Shift, Transmission, simulate, steady_state, synchronous_ratio,
@@ -59,6 +62,7 @@ fn main() {
         .get(1)
         .map_or("designs/hmcvt-compliant.json", String::as_str);
     let repeats: usize = args.get(2).and_then(|r| r.parse().ok()).unwrap_or(5);
+    let only = args.get(3);
     let json = std::fs::read_to_string(path).expect("read the transmission file");
     let compliant = Transmission::from_json(&json).expect("parse");
     let rigid = Transmission::reference();
@@ -109,6 +113,9 @@ fn main() {
     println!("shift           model      steps  rejected  rhs evals  phases  ms/shift");
     for (name, shift) in shifts() {
         for (label, t) in [("rigid", &rigid), ("compliant", &compliant)] {
+            if only.is_some_and(|o| *o != format!("{name}/{label}")) {
+                continue;
+            }
             let o = simulate(t, &shift).expect("the shift runs");
             let start = Instant::now();
             for _ in 0..repeats {
