@@ -114,6 +114,13 @@ impl Model {
                 "an inertia must be > 0",
             )?);
         }
+        if inertia.len() > crate::system::MAX_BODIES {
+            return Err(SimError::OutOfRange {
+                what: "number of bodies".into(),
+                value: inertia.len() as f64,
+                why: format!("at most {}", crate::system::MAX_BODIES),
+            });
+        }
         for (k, v) in &t.gear_ratios {
             check(
                 || format!("gear ratio {k}"),

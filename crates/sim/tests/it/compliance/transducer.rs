@@ -54,3 +54,20 @@ fn the_torque_into_the_load_body_is_the_same_where_no_compliance_is_the_transduc
         );
     }
 }
+
+#[test]
+fn too_many_bodies_is_an_error_not_a_panic() {
+    // Splitting shafts for compliances adds bodies; the model has a limit.
+    let mut t = compliant();
+    for k in 0..30 {
+        let mut b = t.bodies[0].clone();
+        b.name = format!("extra {k}");
+        t.bodies.push(b);
+    }
+    let err = simulate(&t, &f2n_f3p()).unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("number of bodies = 41: at most 32"),
+        "{err}"
+    );
+}
