@@ -6,7 +6,8 @@
 //!
 //! - `load.vehicle.mass_kg` — object keys, separated by dots;
 //! - `bodies[hm_output].inertia_kg_m2` — `[name]` picks the element of an
-//!   array whose `"name"` is `name`; `[3]` the element at index 3 (0-based);
+//!   array whose `"name"` is `name`, `[C5|C6|C7]` each of several; `[3]` the
+//!   element at index 3 (0-based);
 //! - `clutches[*].friction_surfaces`, `friction_materials.wet_paper.kinetic.coefficient[*]`,
 //!   `actuators[*].delay_s` — `[*]` every element of a list (or every value
 //!   of an object), so one parameter sets several values.
@@ -231,22 +232,25 @@ pub fn resolve(root: &Value, segments: &[Segment]) -> Result<Vec<(String, Option
                     a.len()
                 )),
             },
-            (Segment::Named(n), Value::Array(a)) => {
-                let i = a
-                    .iter()
-                    .position(|e| e.get("name").and_then(Value::as_str) == Some(n))
-                    .ok_or_else(|| {
-                        let names: Vec<&str> = a
-                            .iter()
-                            .filter_map(|e| e.get("name").and_then(Value::as_str))
-                            .collect();
-                        format!(
-                            "{} has no element named \"{n}\" (it has: {})",
-                            pointer_or_root(&at),
-                            names.join(", ")
-                        )
-                    })?;
-                walk(&a[i], rest, format!("{at}/{i}"), out)
+            (Segment::Named(names), Value::Array(a)) => {
+                for n in names.split('|') {
+                    let i = a
+                        .iter()
+                        .position(|e| e.get("name").and_then(Value::as_str) == Some(n))
+                        .ok_or_else(|| {
+                            let names: Vec<&str> = a
+                                .iter()
+                                .filter_map(|e| e.get("name").and_then(Value::as_str))
+                                .collect();
+                            format!(
+                                "{} has no element named \"{n}\" (it has: {})",
+                                pointer_or_root(&at),
+                                names.join(", ")
+                            )
+                        })?;
+                    walk(&a[i], rest, format!("{at}/{i}"), out)?;
+                }
+                Ok(())
             }
             (Segment::All, Value::Array(a)) => {
                 if a.is_empty() {
@@ -367,14 +371,11 @@ fn set_pointer(root: &mut Value, pointer: &str, value: Value) {
     for (i, part) in parts.iter().enumerate() {
         let last = i + 1 == parts.len();
         cur = match cur {
-            Value::Object(m) => {
-                let e = m.entry(part.to_string()).or_insert(if last {
-                    Value::Null
-                } else {
-                    Value::Object(Default::default())
-                });
-                e
-            }
+            Value::Object(m) => m.entry(part.to_string()).or_insert(if last {
+                Value::Null
+            } else {
+                Value::Object(Default::default())
+            }),
             Value::Array(a) => match part.parse::<usize>().ok().and_then(|k| a.get_mut(k)) {
                 Some(e) => e,
                 None => return,
@@ -413,6 +414,10 @@ mod tests {
         check("load.vehicle.mass_kg", &["/load/vehicle/mass_kg=4500"]);
         check("bodies[b].inertia_kg_m2", &["/bodies/1/inertia_kg_m2=0.2"]);
         check("bodies[0].inertia_kg_m2", &["/bodies/0/inertia_kg_m2=0.1"]);
+        check(
+            "bodies[b|a].inertia_kg_m2",
+            &["/bodies/1/inertia_kg_m2=0.2", "/bodies/0/inertia_kg_m2=0.1"],
+        );
         check(
             "bodies[*].inertia_kg_m2",
             &["/bodies/0/inertia_kg_m2=0.1", "/bodies/1/inertia_kg_m2=0.2"],
