@@ -247,6 +247,7 @@ pub fn calibrate(
         })
         .collect();
     let mut transmission = best;
+    transmission.name = format!("{}, calibrated ({})", cal.base.name, f.name);
     transmission.provenance = Some(Provenance {
         calibration: cal.origin.clone(),
         calibration_hash: cal.hash.clone(),
