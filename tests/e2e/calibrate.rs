@@ -304,3 +304,62 @@ fn the_shipped_calibration_files_are_valid() {
         assert!(e.contains("--evaluations 0"), "{f}: {e}");
     }
 }
+
+/// FNV-1a, 64 bits, as the tool hashes calibration files.
+fn fnv(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+#[test]
+fn the_shipped_calibrated_transmissions_are_those_of_the_shipped_calibration_files() {
+    for (file, result) in [
+        (
+            "designs/calibration/all.json",
+            "designs/hmcvt-calibrated.json",
+        ),
+        (
+            "designs/calibration/f2n-f3p.json",
+            "designs/calibration/f2n-f3p.transmission.json",
+        ),
+    ] {
+        let t: Value = serde_json::from_str(&read(root().join(result))).unwrap();
+        let p = &t["provenance"];
+        assert_eq!(p["calibration"], json!(file), "{result}");
+        assert_eq!(
+            p["calibration_hash"],
+            json!(fnv(&std::fs::read(root().join(file)).unwrap())),
+            "{result} is stale: {file} changed since; run `hmcvt calibrate {file}` and copy its transmission.json"
+        );
+        // The committed report is that calibration's report.
+        let name = Path::new(file)
+            .file_stem()
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        let r: Value = serde_json::from_str(&read(
+            root().join(format!("designs/calibration/results/{name}/report.json")),
+        ))
+        .unwrap();
+        assert_eq!(r["calibration_hash"], p["calibration_hash"]);
+        assert_eq!(r["loss"]["after"], p["loss_after"]);
+        // Every identified value is within its bounds.
+        for (q, row) in p["parameters"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(r["parameters"].as_array().unwrap())
+        {
+            let v = q["after"].as_f64().unwrap();
+            assert!(
+                row["min"].as_f64().unwrap() <= v && v <= row["max"].as_f64().unwrap(),
+                "{result}: {} = {v}",
+                row["path"]
+            );
+        }
+    }
+}

@@ -125,6 +125,8 @@ fn every_report_validates_against_its_schema_and_the_schemas_are_current() {
         ("indices", "indices-report.json"),
         ("sweep-file", "sweep-file.json"),
         ("sweep", "sweep-report.json"),
+        ("calibration-file", "calibration-file.json"),
+        ("calibration", "calibration-report.json"),
     ] {
         let path = root().join("docs/schema").join(file);
         let text = std::fs::read_to_string(&path).unwrap_or_default();
@@ -160,6 +162,24 @@ fn every_report_validates_against_its_schema_and_the_schemas_are_current() {
         }
     }
     assert_eq!(seen, 7, "one report per shipped design");
+    for entry in std::fs::read_dir(root().join("reports/reference")).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_some_and(|e| e == "json") {
+            check("run", &p);
+        }
+    }
+    // The shipped calibrations and their committed reports.
+    for name in ["f2n-f3p", "all"] {
+        check(
+            "calibration-file",
+            &root().join(format!("designs/calibration/{name}.json")),
+        );
+        let r = check(
+            "calibration",
+            &root().join(format!("designs/calibration/results/{name}/report.json")),
+        );
+        assert_eq!(r["kind"], "calibration");
+    }
     for entry in std::fs::read_dir(root().join("designs")).unwrap() {
         let p = entry.unwrap().path();
         let name = p.file_name().unwrap().to_string_lossy().into_owned();
@@ -208,7 +228,7 @@ fn every_report_validates_against_its_schema_and_the_schemas_are_current() {
     let _ = std::fs::remove_dir_all(&dir);
     // `hmcvt schema` alone gives all of them.
     let all: Value = serde_json::from_str(&ok(&["schema"])).unwrap();
-    assert_eq!(all.as_object().unwrap().len(), 9);
+    assert_eq!(all.as_object().unwrap().len(), 11);
     for entry in std::fs::read_dir(root().join("designs/sweeps")).unwrap() {
         let p = entry.unwrap().path();
         let text = std::fs::read_to_string(&p).unwrap();
