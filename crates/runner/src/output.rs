@@ -75,10 +75,15 @@ pub fn trace_csv(trace: &Trace) -> String {
 
 /// Shaft speeds, output torque and output impact against time, with the
 /// clutch commands as markers: the study's Figures 12, 15 and 16.
+///
+/// The impact panel is index IV's curve: the output shaft's jerk over the
+/// span the indices used (`impact_span_s`, the transmission's measuring
+/// definition), as vehicle jerk in m/s³, so it peaks at index IV.
 pub fn shift_svg(
     title: &str,
     outcome: &Outcome,
     commands: &[(String, f64)],
+    impact_span_s: f64,
 ) -> anyhow::Result<Option<String>> {
     let Some(trace) = &outcome.trace else {
         return Ok(None);
@@ -86,12 +91,18 @@ pub fn shift_svg(
     let pts = |f: &dyn Fn(&hmcvt_sim::TraceRow) -> f64| -> Vec<(f64, f64)> {
         trace.rows.iter().map(|r| (r.t_s, f(r))).collect()
     };
+    // rad/s³ → m/s³ as index IV converts it (wheel radius / axle ratio).
+    let ix = &outcome.indices;
+    let to_m = if ix.output_impact_rad_s3 > 0.0 {
+        ix.output_impact_m_s3 / ix.output_impact_rad_s3
+    } else {
+        1.0
+    };
     let impact: Vec<(f64, f64)> = trace
         .rows
         .iter()
-        // The same span as index IV, so the curve peaks at the index.
-        .zip(trace.output_impact(hmcvt_sim::SimOptions::default().impact_span_s))
-        .filter_map(|(r, j)| j.map(|j| (r.t_s, j)))
+        .zip(trace.output_impact(impact_span_s))
+        .filter_map(|(r, j)| j.map(|j| (r.t_s, j * to_m)))
         .collect();
     let panels = vec![
         Panel {
@@ -155,7 +166,8 @@ pub fn write_traces(dir: &Path, loaded: &Loaded, done: &DesignRun) -> anyhow::Re
             write_file(&dir.join(format!("{stem}.csv")), trace_csv(t).as_bytes())?;
         }
         let title = format!("{} — run {}", loaded.design.name, plan.run);
-        if let Some(svg) = shift_svg(&title, o, &plan.commands)? {
+        let span = hmcvt_sim::SimOptions::for_transmission(&loaded.transmission).impact_span_s;
+        if let Some(svg) = shift_svg(&title, o, &plan.commands, span)? {
             write_file(&dir.join(format!("{stem}.svg")), svg.as_bytes())?;
         }
     }

@@ -119,6 +119,8 @@ pub fn write_all(dir: &Path, done: &[Done]) -> anyhow::Result<Vec<String>> {
         match d {
             Done::Runs(loaded, run, beside) => {
                 let name = &loaded.design.name;
+                let span =
+                    hmcvt_sim::SimOptions::for_transmission(&loaded.transmission).impact_span_s;
                 let r = &run.report;
                 put(
                     format!("reference/{name}.json"),
@@ -143,7 +145,7 @@ pub fn write_all(dir: &Path, done: &[Done]) -> anyhow::Result<Vec<String>> {
                 if let (Some(c), Some(Ok(o))) = (&r.confirmation, &run.confirmation) {
                     let commands = c.schedule();
                     let title = format!("{name}: confirmation run {}", c.levels);
-                    if let Some(svg) = output::shift_svg(&title, o, &commands)? {
+                    if let Some(svg) = output::shift_svg(&title, o, &commands, span)? {
                         put(format!("{name}-confirmation.svg"), svg.as_bytes())?;
                     }
                 }
@@ -151,7 +153,7 @@ pub fn write_all(dir: &Path, done: &[Done]) -> anyhow::Result<Vec<String>> {
                     for (plan, o) in loaded.runs.iter().zip(&run.outcomes) {
                         let Ok(o) = o else { continue };
                         let title = format!("{name}: run {}", plan.run);
-                        if let Some(svg) = output::shift_svg(&title, o, &plan.commands)? {
+                        if let Some(svg) = output::shift_svg(&title, o, &plan.commands, span)? {
                             put(format!("{name}-run-{:02}.svg", plan.run), svg.as_bytes())?;
                         }
                     }

@@ -176,7 +176,7 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<String> {
     }
     if let Some(path) = &a.plot {
         let title = format!("{from} → {to}");
-        if let Some(svg) = output::shift_svg(&title, &outcome, &commands)? {
+        if let Some(svg) = output::shift_svg(&title, &outcome, &commands, options.impact_span_s)? {
             output::write_file(path, svg.as_bytes())?;
             eprintln!("wrote {}", path.display());
         }
