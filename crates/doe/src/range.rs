@@ -274,6 +274,9 @@ pub fn range_analysis(
     let tol = 1e-9 * scale.max(f64::MIN_POSITIVE);
 
     let mean = round(response.iter().sum::<f64>() / response.len() as f64);
+    if !mean.is_finite() {
+        return Err(overflow("sum"));
+    }
     let mut ranges = Vec::with_capacity(columns.len());
     for col in columns {
         let s = array.level_count(col.index);
@@ -298,12 +301,20 @@ pub fn range_analysis(
             .map(|(s, &c)| round(s / c as f64))
             .collect();
         let (lo, hi) = min_max(&k);
+        // Sums of finite responses can overflow, and so can R = max K − min K;
+        // a non-finite K or R would leave no best level.
+        if !k.iter().all(|x| x.is_finite()) {
+            return Err(overflow("level sums"));
+        }
+        if !(hi - lo).is_finite() {
+            return Err(overflow("range R"));
+        }
         let best = k
             .iter()
             .map(|&x| options.goal.badness(x))
             .fold(f64::INFINITY, f64::min);
         let best_levels = (0..s)
-            .filter(|&l| options.goal.badness(k[l]) - best <= tol)
+            .filter(|&l| options.goal.badness(k[l]) <= best + tol)
             .map(|l| l + 1)
             .collect();
         ranges.push(ColumnRange {
@@ -325,6 +336,11 @@ pub fn range_analysis(
     let interval_all = analysis_of(&[]);
     let interval_reduced = analysis_of(&reduced_scheme.labels());
     let interval_scheme = analysis_of(&scheme.labels());
+    for i in [&interval_all, &interval_reduced, &interval_scheme] {
+        if !(i.lo.is_finite() && i.hi.is_finite()) {
+            return Err(overflow("prediction interval"));
+        }
+    }
     Ok(RangeAnalysis {
         mean,
         columns: ranges,
@@ -374,6 +390,12 @@ impl RangeAnalysis {
             None => x,
         })
     }
+}
+
+fn overflow(what: &str) -> DoeError {
+    DoeError::Invalid(format!(
+        "the responses are too large: their {what} overflows (keep |response| below 1e300)"
+    ))
 }
 
 /// Rounds half away from zero to `decimals`, as spreadsheets and the study do.
@@ -462,7 +484,14 @@ fn interval(
     let (mut lo, mut hi) = (mean, mean);
     for c in ranges {
         if fixed.contains(&c.label.as_str()) {
-            let k = c.k[c.best_levels[0] - 1];
+            // Every column has a best level (K is finite); the fallback only
+            // keeps this function total.
+            let k = c
+                .best_levels
+                .first()
+                .and_then(|&l| c.k.get(l - 1))
+                .copied()
+                .unwrap_or(mean);
             lo += k - mean;
             hi += k - mean;
         } else {

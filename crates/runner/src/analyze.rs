@@ -9,6 +9,7 @@ use hmcvt_doe::{
 
 use crate::cli::{AnalyzeArgs, PoolingArg, ReductionArg};
 use crate::error::input;
+use crate::json_input::one_line;
 use crate::published::{self, Computed};
 use crate::report::*;
 use crate::responses::{self, Responses};
@@ -250,6 +251,16 @@ fn parse_level_times(
 
 /// Runs the analysis and builds the report.
 pub fn run(req: &Request) -> anyhow::Result<AnalyzeReport> {
+    run_from(req, None)
+}
+
+/// [`run`] on responses read from the file `origin`: an index whose numbers
+/// cannot be analysed is named as that file's column.
+pub fn run_from(req: &Request, origin: Option<&str>) -> anyhow::Result<AnalyzeReport> {
+    let place = |name: &str| match origin {
+        Some(o) => format!("{o}: column \"{}\"", one_line(name)),
+        None => format!("index {}", one_line(name)),
+    };
     let mut analyses = Vec::with_capacity(req.goals.len());
     let mut indices = Vec::with_capacity(req.goals.len());
     for (i, name) in req.responses.names.iter().enumerate() {
@@ -259,7 +270,7 @@ pub fn run(req: &Request) -> anyhow::Result<AnalyzeReport> {
             ..req.options
         };
         let a = range_analysis(&req.array, &req.columns, y, &options)
-            .map_err(|e| input(format!("index {name}: {e}")))?;
+            .map_err(|e| input(format!("{}: {e}", place(name))))?;
         let v = anova(
             &req.array,
             &req.columns,
@@ -268,7 +279,7 @@ pub fn run(req: &Request) -> anyhow::Result<AnalyzeReport> {
                 pooling: req.pooling,
             },
         )
-        .map_err(|e| input(format!("index {name}: {e}")))?;
+        .map_err(|e| input(format!("{}: {e}", place(name))))?;
         indices.push(index_report(name, req.weights[i], y, &a, &v));
         analyses.push(a);
     }

@@ -344,8 +344,7 @@ pub fn load_any(path: &Path) -> anyhow::Result<AnyDesign> {
 
 fn read_design(path: &Path) -> anyhow::Result<(String, String)> {
     let origin = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| input(format!("{origin}: cannot read: {e}")))?;
+    let text = crate::input_file::read_text(path, &origin)?;
     Ok((origin, text))
 }
 
@@ -358,7 +357,7 @@ fn reader(
     let origin = origin.to_string();
     move |place, rel| {
         let p = base.join(rel);
-        std::fs::read_to_string(&p)
+        crate::input_file::read_limited(&p, crate::input_file::MAX_INPUT_BYTES)
             .map(|t| (p.display().to_string(), t))
             .map_err(|e| {
                 input(format!(

@@ -10,6 +10,7 @@
 use std::path::Path;
 
 use crate::error::input;
+use crate::json_input::cell as cell_text;
 
 /// Which CSV column holds which signal.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -99,9 +100,19 @@ fn csv_reason(e: &csv::Error) -> String {
 /// Reads a trace file.
 pub fn read(path: &Path, columns: &Columns) -> anyhow::Result<MeasuredTrace> {
     let origin = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| input(format!("{origin}: cannot read: {e}")))?;
+    let text = crate::input_file::read_limited(path, crate::input_file::MAX_TRACE_BYTES)
+        .map_err(|e| input(format!("{origin}: cannot read: {e}")))?;
     parse(&text, &origin, columns)
+}
+
+/// The first header names, each as a message quotes a cell.
+fn listed(header: &[String]) -> String {
+    const SHOWN: usize = 12;
+    let mut s: Vec<String> = header.iter().take(SHOWN).map(|h| cell_text(h)).collect();
+    if header.len() > SHOWN {
+        s.push(format!("… ({} in all)", header.len()));
+    }
+    s.join(", ")
 }
 
 /// Parses trace text; `origin` names it in errors.
@@ -124,7 +135,7 @@ pub fn parse(text: &str, origin: &str, columns: &Columns) -> anyhow::Result<Meas
             input(format!(
                 "{origin}: row 1: no column {name:?} (the {what}; name it with --columns {}=COLUMN); columns: {}",
                 what.replace(' ', "_"),
-                header.join(", ")
+                listed(&header)
             ))
         })
     };
@@ -165,14 +176,18 @@ pub fn parse(text: &str, origin: &str, columns: &Columns) -> anyhow::Result<Meas
             let name = &header[i];
             let v: f64 = s.parse().map_err(|_| {
                 input(format!(
-                    "{origin}: row {row}, column {name:?}: {s:?} is not a number"
+                    "{origin}: row {row}, column \"{}\": \"{}\" is not a number",
+                    cell_text(name),
+                    cell_text(s)
                 ))
             })?;
             if v.is_finite() {
                 Ok(v)
             } else {
                 Err(input(format!(
-                    "{origin}: row {row}, column {name:?}: {s:?} is not a finite number"
+                    "{origin}: row {row}, column \"{}\": \"{}\" is not a finite number",
+                    cell_text(name),
+                    cell_text(s)
                 )))
             }
         };
@@ -181,8 +196,8 @@ pub fn parse(text: &str, origin: &str, columns: &Columns) -> anyhow::Result<Meas
             && t <= prev
         {
             return Err(input(format!(
-                "{origin}: row {row}, column {:?}: time {t} does not increase (previous row: {prev})",
-                header[signals[0]]
+                "{origin}: row {row}, column \"{}\": time {t} does not increase (previous row: {prev})",
+                cell_text(&header[signals[0]])
             )));
         }
         tr.t_s.push(t);

@@ -71,3 +71,21 @@ pub fn is_file_name(name: &str) -> bool {
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
 }
+
+/// How many characters of a cell a message quotes.
+pub const CELL_CHARS: usize = 32;
+
+/// A cell (or name) from an input file as a message quotes it: control
+/// characters escaped and at most [`CELL_CHARS`] characters, so a message
+/// never echoes more of a file than the offending cell (an unclosed CSV
+/// quote makes the rest of the file one cell).
+pub fn cell(s: &str) -> String {
+    let mut chars = s.chars();
+    let head: String = chars.by_ref().take(CELL_CHARS).collect();
+    let more = chars.next().is_some();
+    let mut out = one_line(&head);
+    if more {
+        out.push('…');
+    }
+    out
+}

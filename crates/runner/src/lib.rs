@@ -21,6 +21,7 @@ pub mod indices_cmd;
 pub mod indices_csv;
 pub mod indices_report;
 pub mod indices_trace;
+pub mod input_file;
 pub mod json_input;
 pub mod output;
 pub mod plot;
@@ -60,7 +61,7 @@ pub fn execute(command: &Command) -> anyhow::Result<String> {
         },
         Command::Analyze(args) => {
             let req = analyze::Request::from_args(args)?;
-            let report = analyze::run(&req)?;
+            let report = analyze::run_from(&req, Some(&args.responses.display().to_string()))?;
             Ok(match args.format {
                 ReportFormat::Json => serde_json::to_string_pretty(&report)? + "\n",
                 ReportFormat::Table => table::render(&report, table::Style::Terminal),

@@ -35,7 +35,11 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             if e.downcast_ref::<InputError>().is_some() {
-                eprintln!("error: {e}");
+                // One line whatever a message quotes from the input.
+                eprintln!(
+                    "error: {}",
+                    hmcvt_runner::json_input::one_line(&e.to_string())
+                );
                 ExitCode::from(2)
             } else {
                 eprintln!("error: {e:#}");

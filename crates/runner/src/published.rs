@@ -154,8 +154,7 @@ pub struct Comparison {
 
 /// Reads and validates a published-figures file.
 pub fn read(path: &Path) -> anyhow::Result<Published> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| input(format!("{}: cannot read: {e}", path.display())))?;
+    let text = crate::input_file::read_text(path, &path.display().to_string())?;
     parse(&text, &path.display().to_string())
 }
 

@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use crate::error::input;
+use crate::json_input::cell;
 
 /// Responses of every run for several indices, in run order.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,8 +25,7 @@ impl Responses {
 /// called `test` or `run` (any case) holds the run numbers, which must count
 /// 1, 2, 3, … Every other cell must be a finite number.
 pub fn read_csv(path: &Path) -> anyhow::Result<Responses> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| input(format!("{}: cannot read: {e}", path.display())))?;
+    let text = crate::input_file::read_text(path, &path.display().to_string())?;
     parse_csv(&text, &path.display().to_string())
 }
 
@@ -50,7 +50,7 @@ pub fn parse_csv(text: &str, origin: &str) -> anyhow::Result<Responses> {
     if names.is_empty() {
         return Err(input(format!(
             "{origin}: row 1: no index columns after \"{}\"",
-            &header[0]
+            cell(&header[0])
         )));
     }
     for (i, n) in names.iter().enumerate() {
@@ -62,7 +62,8 @@ pub fn parse_csv(text: &str, origin: &str) -> anyhow::Result<Responses> {
         }
         if names[..i].contains(n) {
             return Err(input(format!(
-                "{origin}: row 1: index \"{n}\" appears twice"
+                "{origin}: row 1: index \"{}\" appears twice",
+                cell(n)
             )));
         }
     }
@@ -74,24 +75,29 @@ pub fn parse_csv(text: &str, origin: &str) -> anyhow::Result<Responses> {
             record.map_err(|e| input(format!("{origin}: row {row}: {}", csv_reason(&e))))?;
         let mut cells = record.iter();
         if numbered {
-            let cell = cells.next().unwrap_or_default();
+            let c = cells.next().unwrap_or_default();
             let want = r + 1;
-            if cell.parse::<usize>().ok() != Some(want) {
+            if c.parse::<usize>().ok() != Some(want) {
                 return Err(input(format!(
-                    "{origin}: row {row}, column \"{}\": run number \"{cell}\", expected {want} (rows must be in array order)",
-                    &header[0]
+                    "{origin}: row {row}, column \"{}\": run number \"{}\", expected {want} (rows must be in array order)",
+                    cell(&header[0]),
+                    cell(c)
                 )));
             }
         }
-        for ((name, cell), column) in names.iter().zip(cells).zip(&mut values) {
-            let v: f64 = cell.parse().map_err(|_| {
+        for ((name, c), column) in names.iter().zip(cells).zip(&mut values) {
+            let v: f64 = c.parse().map_err(|_| {
                 input(format!(
-                    "{origin}: row {row}, column \"{name}\": \"{cell}\" is not a number"
+                    "{origin}: row {row}, column \"{}\": \"{}\" is not a number",
+                    cell(name),
+                    cell(c)
                 ))
             })?;
             if !v.is_finite() {
                 return Err(input(format!(
-                    "{origin}: row {row}, column \"{name}\": \"{cell}\" is not a finite number"
+                    "{origin}: row {row}, column \"{}\": \"{}\" is not a finite number",
+                    cell(name),
+                    cell(c)
                 )));
             }
             column.push(v);

@@ -94,8 +94,7 @@ pub fn transmission(path: Option<&PathBuf>) -> anyhow::Result<Transmission> {
         return Ok(Transmission::reference());
     };
     let name = path.display();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| input(format!("--transmission {name}: cannot read: {e}")))?;
+    let text = crate::input_file::read_text(path, &format!("--transmission {name}"))?;
     Transmission::from_json(&text).map_err(|e| input(format!("--transmission {name}: {e}")))
 }
 

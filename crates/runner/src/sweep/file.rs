@@ -157,8 +157,7 @@ pub const MAX_RUNS: u64 = 1 << 40;
 /// Reads a sweep file.
 pub fn read(path: &Path) -> anyhow::Result<(SweepFile, String)> {
     let origin = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| input(format!("{origin}: cannot read: {e}")))?;
+    let text = crate::input_file::read_text(path, &origin)?;
     Ok((parse(&text, &origin)?, origin))
 }
 

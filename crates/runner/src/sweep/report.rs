@@ -9,6 +9,8 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+use tempfile::TempPath;
+
 use schemars::JsonSchema;
 use serde::Serialize;
 
@@ -184,8 +186,8 @@ pub struct ReportWriter {
     json: BufWriter<File>,
     md: BufWriter<File>,
     md_rows: BufWriter<File>,
-    paths: Vec<(PathBuf, PathBuf)>,
-    md_rows_path: PathBuf,
+    paths: Vec<(TempPath, PathBuf)>,
+    md_rows_path: TempPath,
     first: bool,
     style: Style,
 }
@@ -204,10 +206,11 @@ fn indent(s: &str) -> String {
     s.replace('\n', "\n  ")
 }
 
-fn create(path: &Path) -> anyhow::Result<BufWriter<File>> {
-    File::create(path)
-        .map(BufWriter::new)
-        .map_err(|e| input(format!("{}: cannot write: {e}", path.display())))
+/// A new temporary file for `path` (exclusive, random name, removed unless
+/// persisted) and a buffered writer on it.
+fn create(path: &Path) -> anyhow::Result<(BufWriter<File>, TempPath)> {
+    let (file, tmp) = crate::output::temp_file_for(path)?.into_parts();
+    Ok((BufWriter::new(file), tmp))
 }
 
 impl ReportWriter {
@@ -215,12 +218,13 @@ impl ReportWriter {
     pub fn create(dir: &Path, head: &SweepRef) -> anyhow::Result<Self> {
         let json_path = dir.join("report.json");
         let md_path = dir.join("report.md");
-        let (jt, mt) = (dir.join(".report.json.tmp~"), dir.join(".report.md.tmp~"));
-        let md_rows_path = dir.join(".report.md.rows.tmp~");
+        let (json, jt) = create(&json_path)?;
+        let (md, mt) = create(&md_path)?;
+        let (md_rows, md_rows_path) = create(&dir.join("report.md.rows"))?;
         let mut w = Self {
-            json: create(&jt)?,
-            md: create(&mt)?,
-            md_rows: create(&md_rows_path)?,
+            json,
+            md,
+            md_rows,
             paths: vec![(jt, json_path), (mt, md_path)],
             md_rows_path,
             first: true,
@@ -274,8 +278,7 @@ impl ReportWriter {
         let close = if self.first { "]" } else { "\n  ]" };
         write!(self.json, "{close},\n  \"changes\": [")?;
         let mut first = true;
-        let changes_path = self.md_rows_path.with_extension("changes.tmp~");
-        let mut md_changes = create(&changes_path)?;
+        let (mut md_changes, changes_path) = create(&self.md_rows_path.with_extension("changes"))?;
         for ch in changes {
             let sep = if first { "" } else { "," };
             first = false;
@@ -321,25 +324,17 @@ impl ReportWriter {
                 .map_err(|e| anyhow::anyhow!("{e}"))?
                 .sync_all()?;
         }
-        for (tmp, path) in &self.paths {
-            std::fs::rename(tmp, path)
-                .map_err(|e| input(format!("{}: cannot write: {e}", path.display())))?;
+        for (tmp, path) in self.paths {
+            tmp.persist(&path)
+                .map_err(|e| input(format!("{}: cannot write: {}", path.display(), e.error)))?;
         }
         Ok(())
     }
 
     /// Removes the temporary files of an unfinished report.
     pub fn abandon(self) {
-        let paths: Vec<PathBuf> = self
-            .paths
-            .iter()
-            .map(|(t, _)| t.clone())
-            .chain([self.md_rows_path.clone()])
-            .collect();
+        // Temporary paths remove their files when dropped.
         drop(self);
-        for p in paths {
-            let _ = std::fs::remove_file(p);
-        }
     }
 }
 

@@ -70,13 +70,33 @@ pub fn ensure_manifest(sweep: &Sweep, dir: &Path, tag: &str) -> anyhow::Result<(
         return Ok(());
     }
     let text = serde_json::to_string_pretty(&sweep.manifest())? + "\n";
-    // A temporary name of its own per shard: shards may start together.
-    let tmp = dir.join(format!(".{MANIFEST}.{tag}.{}.tmp~", std::process::id()));
-    std::fs::write(&tmp, text.as_bytes())
-        .map_err(|e| input(format!("{}: cannot write: {e}", tmp.display())))?;
-    std::fs::rename(&tmp, &path)
-        .map_err(|e| input(format!("{}: cannot write: {e}", path.display())))?;
-    Ok(())
+    // Shards may start together: each writes a temporary file of its own
+    // (an exclusive random name) and renames it into place.
+    let _ = tag;
+    write_file(&path, text.as_bytes())
+}
+
+/// An exclusive advisory lock on shard `shard` of `shards` in `dir`, held
+/// while the returned file is open: a second process on the same shard
+/// gets an input error instead of interleaving records with the first.
+fn lock_shard(dir: &Path, shard: u64, shards: u64) -> anyhow::Result<std::fs::File> {
+    use fs4::fs_std::FileExt;
+    let path = dir.join(format!(".{}.lock", shard_file_name(shard, shards)));
+    let name = path.display().to_string();
+    let file = OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(|e| input(format!("{name}: cannot write: {e}")))?;
+    match FileExt::try_lock_exclusive(&file) {
+        Ok(true) => Ok(file),
+        Ok(false) => Err(input(format!(
+            "{}: another hmcvt process is writing shard {shard} of {shards} (lock {name} is held); wait for it to finish or stop it",
+            dir.join(shard_file_name(shard, shards)).display()
+        ))),
+        Err(e) => Err(input(format!("{name}: cannot lock: {e}"))),
+    }
 }
 
 /// Runs shard `shard` of `shards` of `sweep` into `dir` on `jobs` threads
@@ -90,6 +110,7 @@ pub fn run(
     chunk: Option<u64>,
 ) -> anyhow::Result<ShardRun> {
     ensure_manifest(sweep, dir, &format!("{shard}-of-{shards}"))?;
+    let _lock = lock_shard(dir, shard, shards)?;
     let path = dir.join(shard_file_name(shard, shards));
     let name = path.display().to_string();
     let n = sweep.runs();
