@@ -190,7 +190,7 @@ fn bad_condition_and_transmission() {
     );
     input_error(
         &with(&["--trace-rate-hz", "0", "--trace", "/dev/null"]),
-        "--trace-rate-hz 0: must be a finite number > 0",
+        "--trace-rate-hz 0: must be a number between 1 and 10000",
     );
     input_error(
         &with(&["--transmission", "no/such.json"]),
@@ -209,7 +209,7 @@ fn failed_simulation_is_status_1() {
         "--at",
         AT,
         "--load-nm",
-        "20000",
+        "5000",
     ]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");

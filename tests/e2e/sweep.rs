@@ -312,7 +312,7 @@ fn bad_sweep_files_name_the_file_and_the_place() {
         ),
         (
             serde_json::json!({ "name": "x", "design": base, "grid": [{ "parameter": "engine_speed_rpm", "values": [1200, -5] }] }),
-            "grid[0].values[1]: -5 is not a finite number > 0",
+            "grid[0].values[1]: -5 is outside the physical domain [500, 3000] r/min",
         ),
         (
             serde_json::json!({ "name": "x", "design": base, "grid": [{ "parameter": "mu_scale", "clutches": ["C9"], "values": [1] }] }),

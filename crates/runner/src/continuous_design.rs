@@ -47,6 +47,9 @@ fn default_trace_rate() -> f64 {
     200.0
 }
 
+/// Longest continuous run, s.
+pub const MAX_LENGTH_S: f64 = 600.0;
+
 /// The stages of a continuous run (see `hmcvt_sim::ContinuousRun`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -158,6 +161,36 @@ pub fn parse(
         if !(v.is_finite() && v >= 0.0) {
             return Err(bad(place, format!("{v} must be a finite number ≥ 0")));
         }
+    }
+    hmcvt_sim::domain::check_condition_for_indices(&design.condition.into()).map_err(|e| {
+        input(format!(
+            "{origin}: condition.{}",
+            crate::error::sim_place(&e)
+        ))
+    })?;
+    // The trace is held in memory: bound the run's length and rows.
+    let length_s = c.stage_s * c.ranges.len() as f64;
+    if length_s > MAX_LENGTH_S {
+        return Err(bad(
+            "continuous.stage_s",
+            format!(
+                "{} stages of {} s run {} s, at most {MAX_LENGTH_S} s",
+                c.ranges.len(),
+                crate::json_input::num(c.stage_s),
+                crate::json_input::num(length_s)
+            ),
+        ));
+    }
+    if length_s * design.trace_rate_hz > crate::simulate_cmd::MAX_TRACE_ROWS {
+        return Err(bad(
+            "trace_rate_hz",
+            format!(
+                "{} s at {} Hz is more than {} trace rows",
+                crate::json_input::num(length_s),
+                crate::json_input::num(design.trace_rate_hz),
+                crate::simulate_cmd::MAX_TRACE_ROWS
+            ),
+        ));
     }
     if c.hold_s + c.ramp_s > c.stage_s {
         return Err(bad(

@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use hmcvt_doe::{Column, OrthogonalArray};
-use hmcvt_sim::Transmission;
+use hmcvt_sim::{Transmission, domain};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -101,12 +101,20 @@ pub struct ShiftSpec {
 #[serde(deny_unknown_fields)]
 pub struct Condition {
     /// Engine governor set speed, r/min.
+    #[schemars(range(min = domain::SET_SPEED.min, max = domain::SET_SPEED.max))]
     pub engine_speed_rpm: f64,
-    /// Load torque at the output shaft, N·m.
+    /// Load torque at the output shaft, N·m (at least 1: the load
+    /// coefficient γ divides by it).
+    #[schemars(range(
+        min = domain::LOAD_TORQUE_FOR_INDICES.min,
+        max = domain::LOAD_TORQUE_FOR_INDICES.max
+    ))]
     pub load_torque_nm: f64,
     /// Main circuit pressure (the clutches' maximum pressure), bar.
+    #[schemars(range(min = domain::MAIN_PRESSURE.min, max = domain::MAIN_PRESSURE.max))]
     pub main_pressure_bar: f64,
     /// Speed-valve flow that fills the clutches, L/min.
+    #[schemars(range(min = domain::VALVE_FLOW.min, max = domain::VALVE_FLOW.max))]
     pub speed_valve_flow_l_min: f64,
 }
 
@@ -741,6 +749,12 @@ fn check_positive(design: &Design, origin: &str) -> anyhow::Result<()> {
             )));
         }
     }
+    hmcvt_sim::domain::check_condition_for_indices(&(*c).into()).map_err(|e| {
+        input(format!(
+            "{origin}: condition.{}",
+            crate::error::sim_place(&e)
+        ))
+    })?;
     let time = |place: String, t: f64| {
         if t.is_finite() && (0.0..=1e4).contains(&t) {
             Ok(())

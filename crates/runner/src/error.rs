@@ -22,3 +22,16 @@ impl std::error::Error for InputError {}
 pub fn input(msg: impl Into<String>) -> anyhow::Error {
     anyhow::Error::new(InputError(msg.into()))
 }
+
+/// A simulator error about one parameter as the place and the rule,
+/// `load_torque_nm: 0: outside the physical domain [1, 10000] N·m`, so a
+/// caller can put a file and a path in front of it; other errors as they
+/// are.
+pub fn sim_place(e: &hmcvt_sim::SimError) -> String {
+    match e {
+        hmcvt_sim::SimError::OutOfRange { what, value, why } => {
+            format!("{what}: {}: {why}", crate::json_input::num(*value))
+        }
+        e => e.to_string(),
+    }
+}

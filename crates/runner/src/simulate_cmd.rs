@@ -136,8 +136,27 @@ fn condition(a: &SimulateArgs) -> anyhow::Result<crate::design::Condition> {
             return Err(input(format!("{flag} {v}: must be a finite number {rule}")));
         }
     }
+    hmcvt_sim::domain::check_condition_for_indices(&c.into()).map_err(|e| {
+        let e = crate::error::sim_place(&e);
+        let flag = [
+            ("engine_speed_rpm", "--engine-rpm"),
+            ("load_torque_nm", "--load-nm"),
+            ("main_pressure_bar", "--main-pressure-bar"),
+            ("speed_valve_flow_l_min", "--valve-flow-lpm"),
+        ]
+        .iter()
+        .find(|(field, _)| e.starts_with(field))
+        .map_or("", |(_, flag)| flag);
+        input(format!("{flag}: {e}"))
+    })?;
     Ok(c)
 }
+
+/// Highest `--trace-rate-hz`.
+pub const MAX_TRACE_RATE_HZ: f64 = 10_000.0;
+
+/// Most rows of a `--trace`/`--plot` trace (about 100 MB in memory).
+pub const MAX_TRACE_ROWS: f64 = 1_000_000.0;
 
 /// Runs `hmcvt simulate` and returns what it prints.
 pub fn run(a: &SimulateArgs) -> anyhow::Result<String> {
@@ -146,11 +165,30 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<String> {
     let commands = parse_at(&t, &from, &to, &a.at)?;
     let cond = condition(a)?;
     let wants_trace = a.trace.is_some() || a.plot.is_some();
-    if wants_trace && !(a.trace_rate_hz.is_finite() && a.trace_rate_hz > 0.0) {
+    if wants_trace
+        && !(a.trace_rate_hz.is_finite() && (1.0..=MAX_TRACE_RATE_HZ).contains(&a.trace_rate_hz))
+    {
         return Err(input(format!(
-            "--trace-rate-hz {}: must be a finite number > 0",
-            a.trace_rate_hz
+            "--trace-rate-hz {}: must be a number between 1 and {MAX_TRACE_RATE_HZ}",
+            crate::json_input::num(a.trace_rate_hz)
         )));
+    }
+    if wants_trace {
+        // The trace is held in memory: bound its rows before the run.
+        let d = SimOptions::default();
+        let (lo, hi) = commands
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+                (lo.min(c.1), hi.max(c.1))
+            });
+        let rows = (hi - lo + d.lead_s + d.horizon_s) * a.trace_rate_hz;
+        if rows > MAX_TRACE_ROWS {
+            return Err(input(format!(
+                "--trace-rate-hz {}: the trace would have up to {} rows, at most {MAX_TRACE_ROWS} (lower the rate or the span of --at)",
+                crate::json_input::num(a.trace_rate_hz),
+                rows.ceil()
+            )));
+        }
     }
     let mut shift = Shift::new(&from, &to, cond.into());
     for (c, time_s) in &commands {

@@ -42,6 +42,7 @@ impl OperatingCondition {
     /// Checks the numbers and converts them to SI: (ω_set rad/s, T_load N·m,
     /// p_max Pa, Q m³/s).
     pub fn si(&self) -> Result<(f64, f64, f64, f64)> {
+        crate::domain::check_condition(self)?;
         let w = check(
             || "engine_speed_rpm".into(),
             self.engine_speed_rpm,

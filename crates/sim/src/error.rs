@@ -15,7 +15,7 @@ pub enum SimError {
     },
     /// A parameter is outside its physical range (negative inertia, zero
     /// displacement, inner radius above outer radius, ...).
-    #[error("{what} = {value}: {why}")]
+    #[error("{what} = {}: {why}", short(*value))]
     OutOfRange {
         /// Which parameter.
         what: String,
@@ -117,6 +117,16 @@ pub enum SimError {
         /// Why.
         why: String,
     },
+    /// The run used up its work budget ([`crate::SolverSettings`]: steps
+    /// and events of the whole run, and per simulated second): parameters
+    /// that make the solution stiff or chatter would otherwise run for hours.
+    #[error("the run exceeded its budget at t = {t_s} s: {what}")]
+    Budget {
+        /// When, s.
+        t_s: f64,
+        /// Which budget, with the count and the limit.
+        what: String,
+    },
     /// The ODE solver failed (step size underflow, too many steps, a
     /// non-finite state).
     #[error("solver failed: {0}")]
@@ -124,6 +134,15 @@ pub enum SimError {
     /// The embedded reference transmission file does not parse.
     #[error("transmission file does not parse: {0}")]
     Parse(String),
+}
+
+/// A number as a message shows it: `1e-300`, not 300 digits.
+fn short(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-6..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// Result alias of this crate.

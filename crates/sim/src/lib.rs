@@ -75,6 +75,7 @@ pub mod conditions;
 mod continuous;
 #[cfg(test)]
 mod cross_check;
+pub mod domain;
 mod energy;
 mod engine;
 pub mod error;
@@ -101,7 +102,7 @@ pub use continuous::{ContinuousOutcome, ContinuousRun, RangeChange, simulate_con
 pub use energy::EnergyBalance;
 pub use error::{Result, SimError};
 pub use indices::ShiftIndices;
-pub use options::{SimOptions, SolverSettings};
+pub use options::{Budget, SimOptions, SolverSettings};
 pub use run::{ModeChange, RunStats};
 pub use shift::{ClutchCommand, Outcome, Shift, simulate, simulate_with, simulate_with_solver};
 pub use steady::SteadyState;

@@ -77,6 +77,7 @@ pub struct Model {
 impl Model {
     /// Checks `t` and compiles it.
     pub fn new(t: &Transmission) -> Result<Self> {
+        crate::domain::check_transmission(t)?;
         let mut names = BTreeSet::new();
         let mut inertia = Vec::new();
         for b in &t.bodies {

@@ -19,6 +19,76 @@ pub struct SolverSettings {
     pub max_steps: usize,
     /// Event location tolerance, s.
     pub event_tol_s: f64,
+    /// The run's work budget (steps and events); no wall clock, so a run
+    /// that fails on it fails the same way on every machine.
+    #[serde(default)]
+    pub budget: Budget,
+}
+
+/// The work budget of one run: the whole run, and a stop rule per
+/// simulated second after a grace allowance. The reference shifts take
+/// 140–240 steps and a few dozen events per simulated second; a run that
+/// needs a thousand times that is stiff or chattering beyond what the
+/// model is for and ends with [`crate::SimError::Budget`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Budget {
+    /// Most steps (accepted and rejected) of the whole run.
+    pub max_steps: usize,
+    /// Most phases ended by an event in the whole run.
+    pub max_events: usize,
+    /// Steps allowed before the per-second rule applies.
+    pub grace_steps: usize,
+    /// Most steps per simulated second beyond the grace.
+    pub steps_per_s: f64,
+    /// Events allowed before the per-second rule applies.
+    pub grace_events: usize,
+    /// Most events per simulated second beyond the grace.
+    pub events_per_s: f64,
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Self {
+            max_steps: 5_000_000,
+            max_events: 200_000,
+            grace_steps: 20_000,
+            steps_per_s: 200_000.0,
+            grace_events: 2_000,
+            events_per_s: 20_000.0,
+        }
+    }
+}
+
+impl Budget {
+    /// `Some(what)` when `steps` and `events` after `elapsed_s` simulated
+    /// seconds exceed the budget.
+    pub fn exceeded(&self, steps: usize, events: usize, elapsed_s: f64) -> Option<String> {
+        let rate = |grace: usize, per_s: f64| grace as f64 + per_s * elapsed_s.max(0.0);
+        if steps > self.max_steps {
+            Some(format!(
+                "{steps} steps, the most of a run is {}",
+                self.max_steps
+            ))
+        } else if events > self.max_events {
+            Some(format!(
+                "{events} events, the most of a run is {}",
+                self.max_events
+            ))
+        } else if steps as f64 > rate(self.grace_steps, self.steps_per_s) {
+            Some(format!(
+                "{steps} steps in {elapsed_s:.6} simulated s (at most {} + {} per simulated s): the solution is too stiff",
+                self.grace_steps, self.steps_per_s
+            ))
+        } else if events as f64 > rate(self.grace_events, self.events_per_s) {
+            Some(format!(
+                "{events} events in {elapsed_s:.6} simulated s (at most {} + {} per simulated s): the clutches chatter",
+                self.grace_events, self.events_per_s
+            ))
+        } else {
+            None
+        }
+    }
 }
 
 impl Default for SolverSettings {
@@ -30,6 +100,7 @@ impl Default for SolverSettings {
             h_min_s: 1e-12,
             max_steps: 200_000,
             event_tol_s: 1e-10,
+            budget: Budget::default(),
         }
     }
 }

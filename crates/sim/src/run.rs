@@ -711,8 +711,17 @@ pub(crate) fn run<S: Solver>(
         stats.phases += 1;
         t = phase.t;
         y = phase.y;
-        if let PhaseEnd::Event { index } = phase.end {
+        if matches!(phase.end, PhaseEnd::Event { .. }) {
             stats.events += 1;
+        }
+        if let Some(what) =
+            opt.solver
+                .budget
+                .exceeded(stats.steps + stats.rejected, stats.events, t - sc.t0)
+        {
+            return Err(SimError::Budget { t_s: t, what });
+        }
+        if let PhaseEnd::Event { index } = phase.end {
             if sys.watches[index] == Watch::Stall || y[model.engine.body] < model.engine.stall_rad_s
             {
                 return Err(SimError::EngineStalled {

@@ -250,6 +250,11 @@ fn scenario(model: &Model, shift: &Shift, opt: &SimOptions) -> Result<(Scenario,
         None => steady::synchronous_e_in(model, (from, &mf), (to, &mt), &shift.condition)?,
     };
     let stable = steady::compute_in(model, to, &mt, e, &shift.condition)?;
+    crate::domain::check_stable(
+        &model.ranges[to].name,
+        stable.speeds_rad_s[model.output],
+        stable.output_torque_nm,
+    )?;
     let t0 = first - opt.lead_s;
     let t_max = last + opt.horizon_s;
     let settings = index_settings(model, &mf, &mt, first, &stable, opt);

@@ -108,7 +108,9 @@ pub struct Axis {
 pub struct Noise {
     /// Seed of the draws.
     pub seed: u64,
-    /// Replicates per condition, at least 2.
+    /// Replicates per condition, at least 2 (and at most 100 000 runs per
+    /// condition with the design's runs).
+    #[schemars(range(min = 2, max = MAX_RUNS_PER_CONDITION))]
     pub replicates: usize,
     /// The noise factors.
     pub factors: Vec<NoiseFactor>,
@@ -153,6 +155,10 @@ pub enum Distribution {
 
 /// Most runs a sweep may have (ids are `u64`, but a plan must stay listable).
 pub const MAX_RUNS: u64 = 1 << 40;
+
+/// Most runs of one condition (replicates × design runs): a condition's
+/// records are held in memory while it is analysed.
+pub const MAX_RUNS_PER_CONDITION: u64 = 100_000;
 
 /// Reads a sweep file.
 pub fn read(path: &Path) -> anyhow::Result<(SweepFile, String)> {
@@ -317,6 +323,16 @@ pub fn validate(
     if let Some(n) = &sweep.noise {
         runs = runs.saturating_mul(n.replicates as u64);
     }
+    let per_condition = (design_runs as u64)
+        .saturating_mul(sweep.noise.as_ref().map_or(1, |n| n.replicates as u64));
+    if per_condition > MAX_RUNS_PER_CONDITION {
+        return Err(bad(
+            "noise.replicates",
+            format!(
+                "{per_condition} runs per condition (replicates × design runs), at most {MAX_RUNS_PER_CONDITION}: a condition is analysed in memory"
+            ),
+        ));
+    }
     if runs > MAX_RUNS {
         return Err(bad(
             "grid",
@@ -326,20 +342,29 @@ pub fn validate(
     Ok(())
 }
 
-/// A grid value: a condition must be what the simulator accepts, a scale a
-/// finite factor > 0.
+/// A grid value: a condition must be within the simulator's physical
+/// domain (`hmcvt_sim::domain`), a scale a finite factor > 0.
 fn check_value(p: Parameter, v: f64) -> Result<(), String> {
-    let ok = v.is_finite()
-        && match p {
-            Parameter::LoadTorqueNm => v >= 0.0,
-            _ => v > 0.0,
-        };
-    if ok {
-        Ok(())
-    } else if p == Parameter::LoadTorqueNm {
-        Err(format!("{} is not a finite number ≥ 0", num(v)))
-    } else {
-        Err(format!("{} is not a finite number > 0", num(v)))
+    use hmcvt_sim::domain;
+    let bound = match p {
+        Parameter::EngineSpeedRpm => Some(domain::SET_SPEED),
+        Parameter::LoadTorqueNm => Some(domain::LOAD_TORQUE_FOR_INDICES),
+        Parameter::MainPressureBar => Some(domain::MAIN_PRESSURE),
+        Parameter::SpeedValveFlowLMin => Some(domain::VALVE_FLOW),
+        _ => None,
+    };
+    match bound {
+        Some(b) if !(v.is_finite() && v >= b.min && v <= b.max) => Err(format!(
+            "{} is outside the physical domain [{}, {}] {} (docs/model.md, Domain)",
+            num(v),
+            num(b.min),
+            num(b.max),
+            b.unit
+        )),
+        None if !(v.is_finite() && v > 0.0) => {
+            Err(format!("{} is not a finite number > 0", num(v)))
+        }
+        _ => Ok(()),
     }
 }
 

@@ -826,14 +826,38 @@ fn numbers() {
             "indices[0].goal.nominal: invalid type: string \"x\", expected f64 (line 59, column 22)",
         ),
     ]);
-    // A large finite condition value is a valid number (the simulation
-    // judges it); a nominal goal with its target loads.
+    // A condition outside the physical domain (docs/model.md, Domain) is
+    // refused at load time with its path and range: a load of 0 made γ
+    // infinite, 1e-300 made it 2e302.
+    check(vec![
+        case(
+            L9,
+            json(|v| v["condition"]["load_torque_nm"] = json!(1e300)),
+            "condition.load_torque_nm: 1e300: outside the physical domain [1, 10000] N·m (docs/model.md, Domain)",
+        ),
+        case(
+            L9,
+            json(|v| v["condition"]["load_torque_nm"] = json!(0)),
+            "condition.load_torque_nm: 0: outside the physical domain [1, 10000] N·m (docs/model.md, Domain)",
+        ),
+        case(
+            L9,
+            json(|v| v["condition"]["load_torque_nm"] = json!(1e-300)),
+            "condition.load_torque_nm: 1e-300: outside the physical domain [1, 10000] N·m (docs/model.md, Domain)",
+        ),
+        case(
+            L9,
+            json(|v| v["condition"]["engine_speed_rpm"] = json!(1e5)),
+            "condition.engine_speed_rpm: 100000: outside the physical domain [500, 3000] r/min (docs/model.md, Domain)",
+        ),
+    ]);
+    // Values on the bounds load; a nominal goal with its target loads.
     let mut v: Value = serde_json::from_str(shipped(L9)).unwrap();
-    v["condition"]["load_torque_nm"] = json!(1e300);
+    v["condition"]["load_torque_nm"] = json!(1e4);
     v["indices"][0]["goal"] = json!({ "nominal": 2.5 });
     v["horizon_after_last_command_s"] = json!(600.0);
     let d = parse(&v.to_string(), L9).unwrap();
-    assert_eq!(d.design.condition.load_torque_nm, 1e300);
+    assert_eq!(d.design.condition.load_torque_nm, 1e4);
     assert_eq!(d.design.horizon_after_last_command_s, Some(600.0));
 }
 

@@ -189,7 +189,7 @@ fn sweep_files_are_checked_with_json_paths() {
     );
     check(
         r#"{"name": "x", "design": "d.json", "grid": [{"parameter": "load_torque_nm", "values": [-1]}]}"#,
-        "grid[0].values[0]: -1 is not a finite number ≥ 0",
+        "grid[0].values[0]: -1 is outside the physical domain [1, 10000] N·m",
     );
     check(
         r#"{"name": "x", "design": "d.json", "grid": [

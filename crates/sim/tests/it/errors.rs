@@ -145,18 +145,18 @@ fn an_engine_that_cannot_carry_the_load_has_no_steady_state() {
 }
 
 #[test]
-fn a_diverging_run_is_an_error() {
-    // An engine governed to 200 000 r/min with the torque to get there:
-    // the shafts leave any physical speed and the run stops with an error
-    // instead of returning numbers.
+fn an_engine_beyond_any_physical_speed_is_refused() {
+    // An engine governed to 200 000 r/min with the torque to get there used
+    // to run until the shafts diverged; its curve is now outside the
+    // physical domain and refused before any run.
     let mut t = Transmission::reference();
     t.engine.full_load.speed_rpm = vec![0.0, 1e6];
-    t.engine.full_load.torque_nm = vec![1e5, 1e5];
-    let mut s = f2n_f3p();
-    s.condition.engine_speed_rpm = 2e5;
-    s.e = Some(0.5);
-    let r = simulate(&t, &s);
-    assert!(matches!(r, Err(SimError::Diverged { .. })), "{r:?}");
+    t.engine.full_load.torque_nm = vec![1e4, 1e4];
+    let r = simulate(&t, &f2n_f3p());
+    assert!(
+        matches!(&r, Err(SimError::OutOfRange { what, .. }) if what == "engine.full_load.speed_rpm[1]"),
+        "{r:?}"
+    );
 }
 
 #[test]

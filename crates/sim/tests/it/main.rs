@@ -4,6 +4,7 @@ mod common;
 mod conditions;
 mod continuous;
 mod convergence;
+mod domain;
 mod energy;
 mod errors;
 mod hm_impact;
