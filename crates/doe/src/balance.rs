@@ -262,6 +262,12 @@ pub fn comprehensive_balance(factors: &[Factor], indices: &[WeightedIndex]) -> R
             }
         }
     }
+    // Votes are sums of weights: each must stay finite.
+    if !indices.iter().map(|ix| ix.weight).sum::<f64>().is_finite() {
+        return Err(DoeError::Invalid(
+            "the weights are too large: their sum overflows".into(),
+        ));
+    }
     let mut choices = Vec::with_capacity(factors.len());
     for f in factors {
         let s = f.levels;
@@ -284,6 +290,9 @@ pub fn comprehensive_balance(factors: &[Factor], indices: &[WeightedIndex]) -> R
             }
         }
         let all: Vec<usize> = (0..s).collect();
+        // The sets are never empty for finite votes; the fallback to the
+        // lowest level only keeps this function total.
+        let first = |set: &[usize]| set.first().copied().unwrap_or(0);
         let (level, decided) = if in_reduced {
             let top = argmax_set(&reduced, &all);
             if top.len() == 1 {
@@ -293,7 +302,7 @@ pub fn comprehensive_balance(factors: &[Factor], indices: &[WeightedIndex]) -> R
                 if by_full.len() == 1 {
                     (by_full[0], Decided::FullSchemeTieBreak)
                 } else {
-                    (by_full[0], Decided::LowestLevel)
+                    (first(&by_full), Decided::LowestLevel)
                 }
             }
         } else {
@@ -301,7 +310,7 @@ pub fn comprehensive_balance(factors: &[Factor], indices: &[WeightedIndex]) -> R
             if by_full.len() == 1 && full[by_full[0]] > 0.0 {
                 (by_full[0], Decided::FullSchemeFallback)
             } else {
-                (by_full[0], Decided::LowestLevel)
+                (first(&by_full), Decided::LowestLevel)
             }
         };
         choices.push(FactorChoice {

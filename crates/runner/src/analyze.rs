@@ -203,7 +203,11 @@ fn parse_weights(s: Option<&str>, names: &[String]) -> anyhow::Result<Vec<f64>> 
                 names.len()
             )));
         }
-        return parts.iter().map(|p| number(p)).collect();
+        let w: Vec<f64> = parts
+            .iter()
+            .map(|p| number(p))
+            .collect::<anyhow::Result<_>>()?;
+        return finite_sum(w);
     }
     let mut weights = vec![1.0; names.len()];
     for p in parts {
@@ -218,7 +222,18 @@ fn parse_weights(s: Option<&str>, names: &[String]) -> anyhow::Result<Vec<f64>> 
         })?;
         weights[i] = number(w.trim())?;
     }
-    Ok(weights)
+    finite_sum(weights)
+}
+
+/// The weights, if their sum (a vote count) is finite.
+fn finite_sum(w: Vec<f64>) -> anyhow::Result<Vec<f64>> {
+    if w.iter().sum::<f64>().is_finite() {
+        Ok(w)
+    } else {
+        Err(input(
+            "--weights: the weights are too large: their sum overflows",
+        ))
+    }
 }
 
 fn parse_level_times(

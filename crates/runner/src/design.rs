@@ -418,7 +418,8 @@ fn parse_inner(
                 .find(|n| !loaded.design.indices.iter().any(|i| &i.name == *n))
             {
                 return Err(input(format!(
-                    "{origin}: published.responses_file: index \"{n}\" of {name} is not an index of the design"
+                    "{origin}: published.responses_file: index \"{}\" of {name} is not an index of the design",
+                    crate::json_input::cell(n)
                 )));
             }
             loaded.published_responses = Some(r);
@@ -434,7 +435,7 @@ fn parse_inner(
             {
                 return Err(input(format!(
                     "{origin}: published.analysis_file: indices[{i}].name \"{}\" of {name} is not an index of the design",
-                    ix.name
+                    crate::json_input::cell(&ix.name)
                 )));
             }
             loaded.published_analysis = Some(a);

@@ -98,12 +98,30 @@ fn finite(flag: &str, v: Option<f64>) -> anyhow::Result<()> {
     }
 }
 
+/// Smallest magnitude of n̄ (r/min) and T̄ (N·m).
+pub const MIN_STABLE: f64 = 1.0;
+
 /// Runs `hmcvt indices` and returns what it prints.
 pub fn run(a: &IndicesArgs) -> anyhow::Result<String> {
     let columns = Columns::parse(&a.columns)?;
     finite("--from-s", a.from_s)?;
     finite("--stable-speed-rpm", a.stable_speed_rpm)?;
     finite("--stable-torque-nm", a.stable_torque_nm)?;
+    // δ and γ are relative to n̄ and T̄.
+    for (flag, v) in [
+        ("--stable-speed-rpm", a.stable_speed_rpm),
+        ("--stable-torque-nm", a.stable_torque_nm),
+    ] {
+        if let Some(x) = v
+            && !(MIN_STABLE..=crate::indices_csv::MAX_CELL).contains(&x.abs())
+        {
+            return Err(input(format!(
+                "{flag} {}: its magnitude must be between {MIN_STABLE} and {:e} (the speed drop and the load coefficient are relative to it)",
+                crate::json_input::num(x),
+                crate::indices_csv::MAX_CELL
+            )));
+        }
+    }
     if a.stable_samples == 0 {
         return Err(input("--stable-samples 0: must be at least 1"));
     }

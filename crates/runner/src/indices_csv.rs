@@ -115,6 +115,9 @@ fn listed(header: &[String]) -> String {
     s.join(", ")
 }
 
+/// The largest magnitude of a trace cell.
+pub const MAX_CELL: f64 = 1e6;
+
 /// Parses trace text; `origin` names it in errors.
 pub fn parse(text: &str, origin: &str, columns: &Columns) -> anyhow::Result<MeasuredTrace> {
     let mut reader = csv::ReaderBuilder::new()
@@ -181,14 +184,20 @@ pub fn parse(text: &str, origin: &str, columns: &Columns) -> anyhow::Result<Meas
                     cell_text(s)
                 ))
             })?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
+            if !v.is_finite() {
                 Err(input(format!(
                     "{origin}: row {row}, column \"{}\": \"{}\" is not a finite number",
                     cell_text(name),
                     cell_text(s)
                 )))
+            } else if v.abs() > MAX_CELL {
+                Err(input(format!(
+                    "{origin}: row {row}, column \"{}\": {} is beyond ±{MAX_CELL:e}, no measured time, speed (r/min), torque (N·m) or slip (rad/s) of a drivetrain",
+                    cell_text(name),
+                    cell_text(s)
+                )))
+            } else {
+                Ok(v)
             }
         };
         let t = cell(signals[0])?;

@@ -184,6 +184,21 @@ pub fn measure(tr: &MeasuredTrace, o: &MeasureOptions) -> Result<Measured, (Plac
     let tbar = o
         .stable_torque_nm
         .unwrap_or_else(|| mean_of_last(&g.torque_nm, k));
+    for (what, flag, v) in [
+        ("output speed", "--stable-speed-rpm", nbar_rpm),
+        ("output torque", "--stable-torque-nm", tbar),
+    ] {
+        if v.abs() < crate::indices_cmd::MIN_STABLE {
+            return Err((
+                Place::File,
+                format!(
+                    "last {k} samples: the stable {what} (their mean) is {}, below {} in magnitude: the indices are relative to it (give {flag})",
+                    crate::json_input::num(v),
+                    crate::indices_cmd::MIN_STABLE
+                ),
+            ));
+        }
+    }
     let hm_end = mean_of_last(&g.hm_rpm, k);
     // The simulator takes this ratio from the to-range's steady state; at
     // the end of a settled trace the two shafts turn in that ratio.

@@ -42,11 +42,15 @@ pub fn deserialize<T: DeserializeOwned>(text: &str, origin: &str) -> anyhow::Res
 }
 
 /// `s` with its control characters escaped as in Rust and JSON strings, so a
-/// message quoting a name from the file stays one line (`"C\n9"`).
+/// message quoting a name from the file stays one line (`"C\n9"`); the
+/// bidirectional overrides too, which would reorder the rest of the line on
+/// a terminal.
 pub fn one_line(s: &str) -> String {
     s.chars()
         .map(|c| {
-            if c.is_control() {
+            if c.is_control()
+                || matches!(c, '\u{200e}' | '\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+            {
                 c.escape_default().to_string()
             } else {
                 c.to_string()

@@ -338,6 +338,26 @@ pub fn check_condition_for_indices(c: &OperatingCondition) -> Result<()> {
     check_condition(c)
 }
 
+/// Command times of a shift, s: the study's clock, 0 to 10⁴ s.
+pub const COMMAND_TIME: Bound = b(0.0, 1e4, "s");
+/// Longest span from a shift's first to its last command, s.
+pub const COMMAND_SPAN_S: f64 = 600.0;
+
+/// Checks a shift's first and last command times: on the study's clock and
+/// at most [`COMMAND_SPAN_S`] apart (a 10³⁰⁰ s schedule would otherwise be
+/// integrated step by step).
+pub fn check_schedule(first_s: f64, last_s: f64) -> Result<()> {
+    within(|| "first command time".into(), first_s, COMMAND_TIME)?;
+    within(|| "last command time".into(), last_s, COMMAND_TIME)?;
+    if last_s - first_s > COMMAND_SPAN_S {
+        return Err(SimError::InvalidShift(format!(
+            "the commands span {} s (from {first_s} to {last_s} s), at most {COMMAND_SPAN_S} s",
+            last_s - first_s
+        )));
+    }
+    Ok(())
+}
+
 /// Checks the steady state a shift ends in. The output must deliver power
 /// to the load, and turn the way the range's name says (the study's
 /// convention: `F…` forward, the engine's way; `R…` reverse); otherwise

@@ -711,17 +711,8 @@ pub(crate) fn run<S: Solver>(
         stats.phases += 1;
         t = phase.t;
         y = phase.y;
-        if matches!(phase.end, PhaseEnd::Event { .. }) {
-            stats.events += 1;
-        }
-        if let Some(what) =
-            opt.solver
-                .budget
-                .exceeded(stats.steps + stats.rejected, stats.events, t - sc.t0)
-        {
-            return Err(SimError::Budget { t_s: t, what });
-        }
         if let PhaseEnd::Event { index } = phase.end {
+            stats.events += 1;
             if sys.watches[index] == Watch::Stall || y[model.engine.body] < model.engine.stall_rad_s
             {
                 return Err(SimError::EngineStalled {
@@ -729,6 +720,11 @@ pub(crate) fn run<S: Solver>(
                     speed_rpm: y[model.engine.body] * RPM,
                 });
             }
+        }
+        // The work budget, without a clock (see `crate::options::Budget`).
+        let steps = stats.steps + stats.rejected;
+        if let Some(what) = opt.solver.budget.exceeded(steps, stats.events, t - sc.t0) {
+            return Err(SimError::Budget { t_s: t, what });
         }
         if let Some(i) = y[..n].iter().position(|w| w.abs() > W_LIMIT) {
             return Err(SimError::Diverged {

@@ -241,6 +241,7 @@ fn scenario(model: &Model, shift: &Shift, opt: &SimOptions) -> Result<(Scenario,
     }
     let first = times.iter().copied().fold(f64::INFINITY, f64::min);
     let last = times.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    crate::domain::check_schedule(first, last)?;
     // The two ranges' modes, built once for the synchronous e, the steady
     // state and the gearing of index III.
     let mf = Mode::new(model, steady::range_key(model, from))?;

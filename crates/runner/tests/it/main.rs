@@ -4,6 +4,7 @@
 
 mod continuous;
 mod design;
+mod fuzz;
 mod plot;
 mod published;
 mod responses;
