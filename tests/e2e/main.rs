@@ -7,6 +7,7 @@ mod analyze;
 mod array;
 mod design;
 mod errors;
+mod hostile;
 mod indices;
 mod reproduce;
 mod run;

@@ -9,7 +9,7 @@ use hmcvt_doe::{
 
 use crate::cli::{AnalyzeArgs, PoolingArg, ReductionArg};
 use crate::error::input;
-use crate::json_input::one_line;
+use crate::json_input::cell;
 use crate::published::{self, Computed};
 use crate::report::*;
 use crate::responses::{self, Responses};
@@ -273,8 +273,8 @@ pub fn run(req: &Request) -> anyhow::Result<AnalyzeReport> {
 /// cannot be analysed is named as that file's column.
 pub fn run_from(req: &Request, origin: Option<&str>) -> anyhow::Result<AnalyzeReport> {
     let place = |name: &str| match origin {
-        Some(o) => format!("{o}: column \"{}\"", one_line(name)),
-        None => format!("index {}", one_line(name)),
+        Some(o) => format!("{o}: column \"{}\"", cell(name)),
+        None => format!("index {}", cell(name)),
     };
     let mut analyses = Vec::with_capacity(req.goals.len());
     let mut indices = Vec::with_capacity(req.goals.len());

@@ -231,6 +231,33 @@ fn mutate_text(text: &str, rng: &mut Rng) -> String {
     String::from_utf8_lossy(&b).into_owned()
 }
 
+/// A valid-looking edit: one number scaled, zeroed or sign-flipped, as an
+/// engineer's typo would.
+fn nudge_json(text: &str, rng: &mut Rng) -> String {
+    let mut v: Value = serde_json::from_str(text).expect("seed is JSON");
+    let mut ps = Vec::new();
+    pointers(&v, String::new(), &mut ps);
+    let numbers: Vec<String> = ps
+        .into_iter()
+        .filter(|p| v.pointer(p).is_some_and(Value::is_number))
+        .collect();
+    if let Some(p) = (!numbers.is_empty()).then(|| rng.pick(&numbers).clone())
+        && let Some(x) = v.pointer_mut(&p)
+    {
+        let f = x.as_f64().unwrap_or(1.0);
+        let k = *rng.pick(&[
+            0.0, -1.0, 0.1, 0.5, 0.9, 1.1, 2.0, 10.0, 100.0, 1e3, 1e6, 1e-6,
+        ]);
+        let g = f * k;
+        *x = if x.is_u64() && g >= 0.0 && g.fract() == 0.0 && g < 1e15 {
+            Value::from(g as u64)
+        } else {
+            serde_json::Number::from_f64(g).map_or(Value::Null, Value::Number)
+        };
+    }
+    serde_json::to_string_pretty(&v).unwrap_or_default()
+}
+
 fn mutate_json(text: &str, rng: &mut Rng) -> String {
     let mut v: Value = serde_json::from_str(text).expect("seed is JSON");
     for _ in 0..1 + rng.below(3) {
@@ -526,7 +553,7 @@ fn case(s: &Seeds, n: u64, rng: &mut Rng) -> (String, Vec<String>, Vec<String>) 
     };
     let strs = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
     let responses_path = dir.join("paper/tables-3-6.csv").display().to_string();
-    match n % 9 {
+    match n % 10 {
         0 | 1 => {
             let (name, text) = rng.pick(&s.designs).clone();
             let f = file(&format!("case-{n}.json"), &mutate_json(&text, rng));
@@ -675,6 +702,48 @@ fn case(s: &Seeds, n: u64, rng: &mut Rng) -> (String, Vec<String>, Vec<String>) 
             }
             ("trace CSV".into(), args, vec![f])
         }
+        9 => {
+            // Valid-looking edits, most of which load: the results must
+            // make physical sense or be refused.
+            if rng.chance(50) {
+                let f = file(&format!("case-{n}.json"), &nudge_json(&s.transmission, rng));
+                let t = format!("--transmission {f}");
+                let (shift, at) = if rng.chance(50) {
+                    ("F2N-F3P", "C6,C7=9.5;C1,C3=10.0;C2,C4=10.5")
+                } else {
+                    ("FH-F1P", "C5=9.5;C8=10.0;C2,C4=10.5")
+                };
+                (
+                    "valid-looking transmission".into(),
+                    strs(&[
+                        "simulate",
+                        "--shift",
+                        shift,
+                        "--at",
+                        at,
+                        "--transmission",
+                        &f,
+                        "--format",
+                        "json",
+                    ]),
+                    vec![f, t],
+                )
+            } else {
+                let (name, text) = rng.pick(&s.designs).clone();
+                let f = file(&format!("case-{n}.json"), &nudge_json(&text, rng));
+                let d = dir.display().to_string();
+                // The 3-run designs are run; the L9s only loaded.
+                let args = if text.contains("\"bench\"")
+                    || name.contains("bench")
+                    || name.contains("schemes")
+                {
+                    strs(&["run", &f, "--jobs", "1", "--format", "json"])
+                } else {
+                    strs(&["check", &f])
+                };
+                (format!("valid-looking design {name}"), args, vec![f, d])
+            }
+        }
         _ => {
             // Command-line flags of `simulate`.
             let shift = rng
@@ -787,6 +856,8 @@ struct Counts {
     hangs: AtomicUsize,
     absurd: AtomicUsize,
     misplaced: AtomicUsize,
+    /// Per target kind: accepted, input errors, failed runs.
+    by_target: std::sync::Mutex<std::collections::BTreeMap<String, [usize; 3]>>,
 }
 
 fn run_case(
@@ -838,35 +909,43 @@ fn run_case(
             c.panics.fetch_add(1, Ordering::Relaxed);
             report("panic", "see the panic message above");
         }
-        Ok(Ok((v, out))) => match v {
-            Verdict::Ok => {
-                c.ok.fetch_add(1, Ordering::Relaxed);
-                // Indices of a measured trace are what its data say; the
-                // model's results must make physical sense.
-                let model = !matches!(target.as_str(), "trace CSV");
-                if let Ok(json) = serde_json::from_str::<Value>(&out)
-                    && let Some(a) = absurd(&json, "").filter(|a| model || a.contains("null"))
-                {
-                    c.absurd.fetch_add(1, Ordering::Relaxed);
-                    report("absurd result accepted", &a);
+        Ok(Ok((v, out))) => {
+            let kind = target
+                .split(' ')
+                .take_while(|w| !w.ends_with(".json"))
+                .collect::<Vec<_>>()
+                .join(" ");
+            c.by_target.lock().unwrap().entry(kind).or_default()[v as usize] += 1;
+            match v {
+                Verdict::Ok => {
+                    c.ok.fetch_add(1, Ordering::Relaxed);
+                    // Indices of a measured trace are what its data say; the
+                    // model's results must make physical sense.
+                    let model = !matches!(target.as_str(), "trace CSV");
+                    if let Ok(json) = serde_json::from_str::<Value>(&out)
+                        && let Some(a) = absurd(&json, "").filter(|a| model || a.contains("null"))
+                    {
+                        c.absurd.fetch_add(1, Ordering::Relaxed);
+                        report("absurd result accepted", &a);
+                    }
+                }
+                Verdict::Input => {
+                    c.input.fetch_add(1, Ordering::Relaxed);
+                    let fs: Vec<&str> = files.iter().map(String::as_str).collect();
+                    if !placed(&out, &fs) {
+                        c.misplaced.fetch_add(1, Ordering::Relaxed);
+                        report("input error without file and place", &out);
+                    }
+                }
+                Verdict::Failed => {
+                    c.failed.fetch_add(1, Ordering::Relaxed);
+                    if out.contains(['\n', '\r']) {
+                        c.misplaced.fetch_add(1, Ordering::Relaxed);
+                        report("failure message of several lines", &out);
+                    }
                 }
             }
-            Verdict::Input => {
-                c.input.fetch_add(1, Ordering::Relaxed);
-                let fs: Vec<&str> = files.iter().map(String::as_str).collect();
-                if !placed(&out, &fs) {
-                    c.misplaced.fetch_add(1, Ordering::Relaxed);
-                    report("input error without file and place", &out);
-                }
-            }
-            Verdict::Failed => {
-                c.failed.fetch_add(1, Ordering::Relaxed);
-                if out.contains(['\n', '\r']) {
-                    c.misplaced.fetch_add(1, Ordering::Relaxed);
-                    report("failure message of several lines", &out);
-                }
-            }
-        },
+        }
     }
     for f in files
         .iter()
@@ -926,6 +1005,9 @@ fn hostile_inputs_never_panic_hang_or_pass_as_results() {
         l(&c.absurd),
         l(&c.misplaced),
     );
+    for (kind, [ok, input, failed]) in c.by_target.lock().unwrap().iter() {
+        eprintln!("fuzz:   {kind}: {ok} accepted, {input} input errors, {failed} failed runs");
+    }
     let _ = std::fs::remove_dir_all(&s.dir);
     let p = problems.lock().unwrap();
     assert!(p.is_empty(), "{} problems:\n{}", p.len(), p.join("\n"));
