@@ -275,7 +275,7 @@ pub fn range_analysis(
 
     let mean = round(response.iter().sum::<f64>() / response.len() as f64);
     if !mean.is_finite() {
-        return Err(overflow("sum"));
+        return Err(overflow("sum overflows"));
     }
     let mut ranges = Vec::with_capacity(columns.len());
     for col in columns {
@@ -304,10 +304,10 @@ pub fn range_analysis(
         // Sums of finite responses can overflow, and so can R = max K − min K;
         // a non-finite K or R would leave no best level.
         if !k.iter().all(|x| x.is_finite()) {
-            return Err(overflow("level sums"));
+            return Err(overflow("level means overflow"));
         }
         if !(hi - lo).is_finite() {
-            return Err(overflow("range R"));
+            return Err(overflow("range R overflows"));
         }
         let best = k
             .iter()
@@ -338,7 +338,7 @@ pub fn range_analysis(
     let interval_scheme = analysis_of(&scheme.labels());
     for i in [&interval_all, &interval_reduced, &interval_scheme] {
         if !(i.lo.is_finite() && i.hi.is_finite()) {
-            return Err(overflow("prediction interval"));
+            return Err(overflow("prediction interval overflows"));
         }
     }
     Ok(RangeAnalysis {
@@ -394,7 +394,7 @@ impl RangeAnalysis {
 
 fn overflow(what: &str) -> DoeError {
     DoeError::Invalid(format!(
-        "the responses are too large: their {what} overflows (keep |response| below 1e300)"
+        "the responses are too large: their {what} (keep |response| below 1e300)"
     ))
 }
 

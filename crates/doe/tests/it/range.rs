@@ -369,3 +369,32 @@ proptest! {
         prop_assert!((a.interval_reduced.hi - b.interval_reduced.hi).abs() < 1e-9);
     }
 }
+
+#[test]
+fn finite_responses_whose_sums_overflow_are_an_error_not_a_panic() {
+    // Issue 12: both panicked with an index out of bounds in the interval
+    // (no best level of a column whose K was infinite or NaN).
+    let l4 = hmcvt_doe::catalog::named("L4").unwrap();
+    let cols = vec![Column::factor("A", "A", 0)];
+    for (y, goal, round_k) in [
+        ([1.0, 2.0, -1e308, 4.0], Goal::SmallerIsBetter, Some(2)),
+        ([1e308, 1e308, 1.0, 1.0], Goal::LargerIsBetter, None),
+        (
+            [1e308, 1e308, -1e308, -1e308],
+            Goal::NominalIsBest { target: -1e308 },
+            None,
+        ),
+    ] {
+        let opts = RangeOptions {
+            goal,
+            round_k,
+            ..RangeOptions::default()
+        };
+        let e = range_analysis(&l4, &cols, &y, &opts).unwrap_err();
+        assert!(e.to_string().contains("overflows"), "{y:?}: {e}");
+    }
+    // Large but summable responses still analyse.
+    let opts = RangeOptions::default();
+    let a = range_analysis(&l4, &cols, &[1e300, 2e300, 3e300, 4e300], &opts).unwrap();
+    assert!(a.interval_all.hi.is_finite());
+}
