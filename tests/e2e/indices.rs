@@ -412,11 +412,20 @@ fn too_few_rows() {
 fn sparse_trace_is_refused() {
     let p = bad(
         "sparse.csv",
+        &format!("{HEADER}0,1,2,3\n1,1,2,3\n1e5,1,2,3\n"),
+    );
+    input_error(
+        &[&p],
+        &format!("{p}: not uniformly sampled, and 0 s to 100000 s is more than"),
+    );
+    // Beyond any measured time: refused at its cell.
+    let p = bad(
+        "sparse.csv",
         &format!("{HEADER}0,1,2,3\n1,1,2,3\n1e12,1,2,3\n"),
     );
     input_error(
         &[&p],
-        &format!("{p}: not uniformly sampled, and 0 s to 1000000000000 s is more than"),
+        &format!("{p}: row 4, column \"t_s\": 1e12 is beyond ±1e6"),
     );
 }
 
