@@ -362,7 +362,8 @@ fn absurd_transmissions_and_conditions_are_refused_quickly() {
     )
     .unwrap();
     let at = "C6,C7=9.5;C1,C3=10.0;C2,C4=10.5";
-    let cases: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "displacement",
             Box::new(|t| t["hydrostatic_unit"]["displacement_cm3_per_rev"] = 1e9.into()),
