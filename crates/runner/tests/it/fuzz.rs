@@ -950,6 +950,12 @@ fn run_case(
     for f in files
         .iter()
         .filter(|f| f.starts_with(&*s.dir.to_string_lossy()))
+        // The case's own files only: the seeds in `paper/` stay.
+        .filter(|f| {
+            Path::new(f.as_str())
+                .file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("case-"))
+        })
     {
         let _ = std::fs::remove_file(f);
     }
