@@ -27,9 +27,10 @@ pub struct SolverSettings {
 
 /// The work budget of one run: the whole run, and a stop rule per
 /// simulated second after a grace allowance. The reference shifts take
-/// 140–240 steps and a few dozen events per simulated second; a run that
-/// needs a thousand times that is stiff or chattering beyond what the
-/// model is for and ends with [`crate::SimError::Budget`].
+/// 150–230 steps and 1.4–3.3 events per simulated second (F2(N) → F3(P):
+/// 400 steps, 9 events in 2.69 s); a run that needs a thousand times that
+/// is stiff or chattering beyond what the model is for and ends with
+/// [`crate::SimError::Budget`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Budget {

@@ -459,7 +459,10 @@ fn placed(msg: &str, files: &[&str]) -> bool {
         return !inner.is_empty();
     }
     let place = rest.split(": ").next().unwrap_or("");
-    if place.starts_with("row ") || place.starts_with("line ") {
+    if ["row ", "line ", "column "]
+        .iter()
+        .any(|p| place.starts_with(p))
+    {
         return rest.len() > place.len();
     }
     let path_like = !place.is_empty()
