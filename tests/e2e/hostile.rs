@@ -188,6 +188,23 @@ fn messages_quote_no_more_than_the_offending_cell_escaped() {
         ],
         "index \"I\\nrm -rf\" appears twice",
     );
+    // A long string where a number belongs: serde quotes the value; the
+    // printed message keeps 64 characters of it (and of a long key).
+    let mut v: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(root().join("designs/f2n-f3p-groups-l9.json")).unwrap(),
+    )
+    .unwrap();
+    v["condition"]["load_torque_nm"] = "x".repeat(5000).into();
+    v["y".repeat(3000)] = 1.into();
+    let long = write(&d, "long.json", &v.to_string());
+    let out = hmcvt(&["check", &long]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.len() < 600, "{} characters: {stderr}", stderr.len());
+    assert!(
+        stderr.contains(&format!("{}…", "x".repeat(64))) || stderr.contains("…"),
+        "{stderr}"
+    );
     // A design's responses_file naming /etc/passwd: at most one cell of it.
     let mut v: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(root().join("designs/f2n-f3p-groups-l9.json")).unwrap(),

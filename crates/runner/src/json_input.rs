@@ -21,7 +21,12 @@ pub fn deserialize<T: DeserializeOwned>(text: &str, origin: &str) -> anyhow::Res
         let place = if path == "." || path.is_empty() {
             String::new()
         } else {
-            format!("{path}: ")
+            // The path's keys come from the file: cut, like a quoted cell.
+            let mut p: String = path.chars().take(2 * QUOTE_CHARS).collect();
+            if path.chars().count() > 2 * QUOTE_CHARS {
+                p.push('…');
+            }
+            format!("{p}: ")
         };
         input(one_line(&format!(
             "{origin}: {place}{} (line {}, column {})",
@@ -90,6 +95,43 @@ pub fn cell(s: &str) -> String {
     let mut out = one_line(&head);
     if more {
         out.push('…');
+    }
+    out
+}
+
+/// How many characters of a quoted string a printed message keeps.
+pub const QUOTE_CHARS: usize = 64;
+
+/// A message as the binary prints it: one line ([`one_line`]) and every
+/// quoted stretch (`"…"` or `` `…` ``) cut to [`QUOTE_CHARS`] characters,
+/// so no error — serde's `invalid type: string "…"` included — echoes
+/// more than a bounded piece of its input.
+pub fn printable(msg: &str) -> String {
+    let mut out = String::with_capacity(msg.len().min(4096));
+    let mut quote: Option<char> = None;
+    let mut inside = 0usize;
+    for c in one_line(msg).chars() {
+        match quote {
+            Some(q) if c == q => {
+                quote = None;
+                out.push(c);
+            }
+            Some(_) => {
+                inside += 1;
+                if inside <= QUOTE_CHARS {
+                    out.push(c);
+                } else if inside == QUOTE_CHARS + 1 {
+                    out.push('…');
+                }
+            }
+            None => {
+                if c == '"' || c == '`' {
+                    quote = Some(c);
+                    inside = 0;
+                }
+                out.push(c);
+            }
+        }
     }
     out
 }

@@ -38,7 +38,7 @@ fn main() -> ExitCode {
                 // One line whatever a message quotes from the input.
                 eprintln!(
                     "error: {}",
-                    hmcvt_runner::json_input::one_line(&e.to_string())
+                    hmcvt_runner::json_input::printable(&e.to_string())
                 );
                 ExitCode::from(2)
             } else {

@@ -29,7 +29,7 @@ use std::time::{Duration, Instant};
 use clap::Parser;
 use hmcvt_runner::cli::Cli;
 use hmcvt_runner::error::InputError;
-use hmcvt_runner::json_input::one_line;
+use hmcvt_runner::json_input::printable;
 use proptest::prelude::Rng as _;
 use proptest::test_runner::{RngAlgorithm, TestRng};
 use serde_json::Value;
@@ -428,7 +428,7 @@ fn execute(args: &[&str]) -> (Verdict, String) {
         Ok(out) => (Verdict::Ok, out),
         // As `main` prints it: control characters escaped.
         Err(e) if e.downcast_ref::<InputError>().is_some() => {
-            (Verdict::Input, one_line(&e.to_string()))
+            (Verdict::Input, printable(&e.to_string()))
         }
         Err(e) => (Verdict::Failed, format!("{e:#}")),
     }
@@ -890,7 +890,7 @@ fn run_case(
                 match hmcvt_runner::sweep::plan::Sweep::load(Path::new(&a2[1])) {
                     Ok(_) => (Verdict::Ok, String::new()),
                     Err(e) if e.downcast_ref::<InputError>().is_some() => {
-                        (Verdict::Input, one_line(&e.to_string()))
+                        (Verdict::Input, printable(&e.to_string()))
                     }
                     Err(e) => (Verdict::Failed, format!("{e:#}")),
                 }
