@@ -9,6 +9,7 @@ use hmcvt_doe::{
 
 use crate::cli::{AnalyzeArgs, PoolingArg, ReductionArg};
 use crate::error::input;
+use crate::json_input::cell;
 use crate::published::{self, Computed};
 use crate::report::*;
 use crate::responses::{self, Responses};
@@ -202,7 +203,11 @@ fn parse_weights(s: Option<&str>, names: &[String]) -> anyhow::Result<Vec<f64>> 
                 names.len()
             )));
         }
-        return parts.iter().map(|p| number(p)).collect();
+        let w: Vec<f64> = parts
+            .iter()
+            .map(|p| number(p))
+            .collect::<anyhow::Result<_>>()?;
+        return finite_sum(w);
     }
     let mut weights = vec![1.0; names.len()];
     for p in parts {
@@ -217,7 +222,18 @@ fn parse_weights(s: Option<&str>, names: &[String]) -> anyhow::Result<Vec<f64>> 
         })?;
         weights[i] = number(w.trim())?;
     }
-    Ok(weights)
+    finite_sum(weights)
+}
+
+/// The weights, if their sum (a vote count) is finite.
+fn finite_sum(w: Vec<f64>) -> anyhow::Result<Vec<f64>> {
+    if w.iter().sum::<f64>().is_finite() {
+        Ok(w)
+    } else {
+        Err(input(
+            "--weights: the weights are too large: their sum overflows",
+        ))
+    }
 }
 
 fn parse_level_times(
@@ -250,6 +266,16 @@ fn parse_level_times(
 
 /// Runs the analysis and builds the report.
 pub fn run(req: &Request) -> anyhow::Result<AnalyzeReport> {
+    run_from(req, None)
+}
+
+/// [`run`] on responses read from the file `origin`: an index whose numbers
+/// cannot be analysed is named as that file's column.
+pub fn run_from(req: &Request, origin: Option<&str>) -> anyhow::Result<AnalyzeReport> {
+    let place = |name: &str| match origin {
+        Some(o) => format!("{o}: column \"{}\"", cell(name)),
+        None => format!("index {}", cell(name)),
+    };
     let mut analyses = Vec::with_capacity(req.goals.len());
     let mut indices = Vec::with_capacity(req.goals.len());
     for (i, name) in req.responses.names.iter().enumerate() {
@@ -259,7 +285,7 @@ pub fn run(req: &Request) -> anyhow::Result<AnalyzeReport> {
             ..req.options
         };
         let a = range_analysis(&req.array, &req.columns, y, &options)
-            .map_err(|e| input(format!("index {name}: {e}")))?;
+            .map_err(|e| input(format!("{}: {e}", place(name))))?;
         let v = anova(
             &req.array,
             &req.columns,
@@ -268,7 +294,7 @@ pub fn run(req: &Request) -> anyhow::Result<AnalyzeReport> {
                 pooling: req.pooling,
             },
         )
-        .map_err(|e| input(format!("index {name}: {e}")))?;
+        .map_err(|e| input(format!("{}: {e}", place(name))))?;
         indices.push(index_report(name, req.weights[i], y, &a, &v));
         analyses.push(a);
     }
