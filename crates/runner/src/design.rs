@@ -412,24 +412,9 @@ fn parse_inner(
     if let Some(p) = loaded.design.published.clone() {
         if let Some(f) = &p.responses_file {
             let (name, t) = read("published.responses_file", f)?;
-            let r = crate::responses::parse_csv(&t, &name)?;
-            if r.runs() != loaded.runs.len() {
-                return Err(input(format!(
-                    "{origin}: published.responses_file: {name} has {} data rows, but the design has {} runs",
-                    r.runs(),
-                    loaded.runs.len()
-                )));
-            }
-            if let Some(n) = r
-                .names
-                .iter()
-                .find(|n| !loaded.design.indices.iter().any(|i| &i.name == *n))
-            {
-                return Err(input(format!(
-                    "{origin}: published.responses_file: index \"{}\" of {name} is not an index of the design",
-                    crate::json_input::cell(n)
-                )));
-            }
+            let r = loaded
+                .responses(&t, &name)?
+                .map_err(|e| input(format!("{origin}: published.responses_file: {e}")))?;
             loaded.published_responses = Some(r);
         }
         if let Some(f) = &p.analysis_file {
@@ -885,6 +870,32 @@ fn plan(design: &Design, transmission: &Transmission, run: usize, levels: Vec<us
 }
 
 impl Loaded {
+    /// Parses a response CSV (`name`, text `t`) for this design: one row per
+    /// run, every column an index of the design. A CSV error is the input
+    /// error of [`crate::responses::parse_csv`]; a mismatch with the design
+    /// is the inner `Err`, a message without the place (the caller names it).
+    pub fn responses(&self, t: &str, name: &str) -> anyhow::Result<Result<Responses, String>> {
+        let r = crate::responses::parse_csv(t, name)?;
+        if r.runs() != self.runs.len() {
+            return Ok(Err(format!(
+                "{name} has {} data rows, but the design has {} runs",
+                r.runs(),
+                self.runs.len()
+            )));
+        }
+        if let Some(n) = r
+            .names
+            .iter()
+            .find(|n| !self.design.indices.iter().any(|i| &i.name == *n))
+        {
+            return Ok(Err(format!(
+                "index \"{}\" of {name} is not an index of the design",
+                crate::json_input::cell(n)
+            )));
+        }
+        Ok(Ok(r))
+    }
+
     /// The plan of an extra run (a confirmation run) at 1-based factor levels.
     pub fn plan_at(&self, run: usize, levels: &[usize]) -> anyhow::Result<RunPlan> {
         if levels.len() != self.design.factors.len() {

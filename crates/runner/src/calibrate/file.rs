@@ -164,16 +164,15 @@ pub const MAX_PARAMETERS: usize = 32;
 /// Reads and checks a calibration file.
 pub fn load(path: &Path) -> anyhow::Result<Calibration> {
     let origin = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| input(format!("{origin}: cannot read: {e}")))?;
-    let text =
-        String::from_utf8(bytes.clone()).map_err(|_| input(format!("{origin}: not UTF-8 text")))?;
+    let text = crate::input_file::read_text(path, &origin)?;
+    let bytes = text.as_bytes();
     let file: CalibrationFile = crate::json_input::deserialize(&text, &origin)?;
     let mut h = crate::sweep::plan::Fnv::new();
-    h.write(&bytes);
+    h.write(bytes);
     let base_dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
     let read = |place: &str, rel: &str| -> anyhow::Result<(String, String)> {
         let p = base_dir.join(rel);
-        std::fs::read_to_string(&p)
+        crate::input_file::read_limited(&p, crate::input_file::MAX_INPUT_BYTES)
             .map(|t| (p.display().to_string(), t))
             .map_err(|e| {
                 input(format!(
@@ -328,26 +327,12 @@ fn load_target(
     let mut figures = "published".to_string();
     if let Some(rel) = &t.responses_file {
         let p = base_dir.join(rel);
-        let text = std::fs::read_to_string(&p)
-            .map_err(|e| err(format!("responses_file: cannot read {}: {e}", p.display())))?;
         let name = p.display().to_string();
-        let r = crate::responses::parse_csv(&text, &name)?;
-        if r.runs() != loaded.runs.len() {
-            return Err(err(format!(
-                "responses_file: {name} has {} data rows, but the design has {} runs",
-                r.runs(),
-                loaded.runs.len()
-            )));
-        }
-        if let Some(n) = r
-            .names
-            .iter()
-            .find(|n| !loaded.design.indices.iter().any(|i| &i.name == *n))
-        {
-            return Err(err(format!(
-                "responses_file: index \"{n}\" of {name} is not an index of the design"
-            )));
-        }
+        let text = crate::input_file::read_limited(&p, crate::input_file::MAX_INPUT_BYTES)
+            .map_err(|e| err(format!("responses_file: cannot read {name}: {e}")))?;
+        let r = loaded
+            .responses(&text, &name)?
+            .map_err(|e| err(format!("responses_file: {e}")))?;
         // Measured responses replace every published figure: the study's
         // K/R, schemes and conclusions belong to its own responses.
         loaded.published_responses = Some(r);
