@@ -345,18 +345,40 @@ pub fn summary(r: &CalibrationReport, out: &Path) -> String {
     }
     for (role, list) in [("fitted", &r.targets), ("held out", &r.validation)] {
         for t in list {
-            let rho: Vec<String> = t
+            // Per-run ρ where the target has per-run responses, else ρ of R.
+            let per_run = t.indices.iter().any(|i| i.spearman[1].is_some());
+            let values: Vec<Option<f64>> = t
                 .indices
                 .iter()
                 .map(|i| {
-                    let v = i.spearman[1].or(i.r_spearman[1]);
-                    format!(
-                        "{} {}",
-                        i.name,
-                        v.map_or("—".into(), |v| format!("{v:+.2}"))
-                    )
+                    if per_run {
+                        i.spearman[1]
+                    } else {
+                        i.r_spearman[1]
+                    }
                 })
                 .collect();
+            let rho = if values.iter().all(Option::is_none) {
+                String::new()
+            } else {
+                let cells: Vec<String> = t
+                    .indices
+                    .iter()
+                    .zip(&values)
+                    .map(|(i, v)| {
+                        format!(
+                            "{} {}",
+                            i.name,
+                            v.map_or("—".into(), |v| format!("{v:+.2}"))
+                        )
+                    })
+                    .collect();
+                format!(
+                    "{} {}; ",
+                    if per_run { "ρ" } else { "ρ of R" },
+                    cells.join(", ")
+                )
+            };
             let schemes = t
                 .indices
                 .iter()
@@ -369,12 +391,18 @@ pub fn summary(r: &CalibrationReport, out: &Path) -> String {
                         .map(|c| format!("{k} {}", if c.agree[1] { "agrees" } else { "differs" }))
                 })
                 .collect();
+            let schemes = if schemes.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "schemes {}/{}; ",
+                    schemes.iter().filter(|m| m[1]).count(),
+                    schemes.len()
+                )
+            };
             s.push_str(&format!(
-                "  {role} {}: ρ {}; schemes {}/{}; {}\n",
+                "  {role} {}: {rho}{schemes}{}\n",
                 t.design,
-                rho.join(", "),
-                schemes.iter().filter(|m| m[1]).count(),
-                schemes.len(),
                 if conclusions.is_empty() {
                     "no conclusion".into()
                 } else {
@@ -394,7 +422,7 @@ pub fn summary(r: &CalibrationReport, out: &Path) -> String {
         s.push_str(&format!(
             "  {} = {}{}\n",
             p.label,
-            p.after,
+            report::fmt_g(p.after),
             if flags.is_empty() {
                 String::new()
             } else {

@@ -463,7 +463,9 @@ pub fn markdown(r: &CalibrationReport) -> String {
     s
 }
 
-fn fmt_g(v: f64) -> String {
+/// A value with five decimals, or in scientific notation when it is very
+/// small or large.
+pub fn fmt_g(v: f64) -> String {
     if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
         format!("{v:.4e}")
     } else {
