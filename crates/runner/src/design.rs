@@ -364,8 +364,10 @@ fn read_design(path: &Path) -> anyhow::Result<(String, String)> {
     Ok((origin, text))
 }
 
-/// Reads the files a design at `path` refers to, relative to it.
-fn reader(
+/// Reads the files a design (or any input file) at `path` refers to,
+/// relative to it: `read(place, relative_path)` gives the file's name and
+/// text, or the input error `{origin}: {place}: cannot read …`.
+pub fn reader(
     path: &Path,
     origin: &str,
 ) -> impl Fn(&str, &str) -> anyhow::Result<(String, String)> + use<> {

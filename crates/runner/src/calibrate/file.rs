@@ -170,17 +170,7 @@ pub fn load(path: &Path) -> anyhow::Result<Calibration> {
     let mut h = crate::sweep::plan::Fnv::new();
     h.write(bytes);
     let base_dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-    let read = |place: &str, rel: &str| -> anyhow::Result<(String, String)> {
-        let p = base_dir.join(rel);
-        crate::input_file::read_limited(&p, crate::input_file::MAX_INPUT_BYTES)
-            .map(|t| (p.display().to_string(), t))
-            .map_err(|e| {
-                input(format!(
-                    "{origin}: {place}: cannot read {}: {e}",
-                    p.display()
-                ))
-            })
-    };
+    let read = design::reader(path, &origin);
     let err = |place: &str, msg: String| input(one_line(&format!("{origin}: {place}: {msg}")));
     if !is_file_name(&file.name) {
         return Err(err(
