@@ -191,7 +191,7 @@ So its figures are not expected to equal the study's: what is compared is the co
     out.push_str(&conclusions_table("Recomputed", &own));
     writeln!(
         out,
-        "\nWhere this model's figures differ from the study's, [`docs/model.md`](../docs/model.md) (§12) says which modelling choices drive the difference.\n"
+        "\nWhere this model's figures differ from the study's, [`docs/model.md`](../docs/model.md) (§12, and §14 for the calibration: what it reaches and why indices III and IV stay apart) says which modelling choices drive the difference.\n"
     )?;
     writeln!(
         out,
