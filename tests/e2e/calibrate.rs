@@ -363,3 +363,68 @@ fn the_shipped_calibrated_transmissions_are_those_of_the_shipped_calibration_fil
         }
     }
 }
+
+#[test]
+fn a_known_parameter_is_recovered_from_measured_traces() {
+    let dir = scratch("traces");
+    // "Measure" the bench schedules on a tractor of 3000 kg instead of 4500.
+    let mut t: Value =
+        serde_json::from_str(&read(root().join("designs/hmcvt-reference.json"))).unwrap();
+    t["load"]["vehicle"]["mass_kg"] = json!(3000.0);
+    let truth = write(&dir, "truth.json", &t);
+    let bench = dir.join("bench");
+    ok(&[
+        "run",
+        "designs/f2n-f3p-bench.json",
+        "--transmission",
+        &truth,
+        "--trace",
+        bench.to_str().unwrap(),
+    ]);
+    let designs = root().join("designs");
+    let cal = json!({
+        "name": "traces",
+        "parameters": [ { "path": "load.vehicle.mass_kg", "min": 1000.0, "max": 9000.0, "scale": "log" } ],
+        "targets": [ {
+            "design": designs.join("f2n-f3p-bench.json").display().to_string(),
+            "traces": [
+                { "run": 1, "file": "bench/run-01.csv" },
+                { "run": 2, "file": "bench/run-02.csv" },
+                { "run": 3, "file": "bench/run-03.csv" }
+            ]
+        } ],
+        "loss": { "rank": 0.0, "conclusion": 0.0 },
+        "budget": { "evaluations": 60 },
+        "optimizer": { "population": 6, "sigma": 0.3 }
+    });
+    let p = write(&dir, "traces.json", &cal);
+    let out = dir.join("out");
+    ok(&["calibrate", &p, "--out", out.to_str().unwrap()]);
+    let r: Value = serde_json::from_str(&read(out.join("report.json"))).unwrap();
+    let mass = r["parameters"][0]["after"].as_f64().unwrap();
+    assert!(
+        (mass / 3000.0 - 1.0).abs() < 0.05,
+        "recovered {mass} kg, not 3000"
+    );
+    assert!(
+        r["loss"]["after"].as_f64().unwrap() < 1e-3,
+        "{}",
+        r["loss"]["after"]
+    );
+    assert_eq!(r["targets"][0]["source"], json!("measured traces (3 runs)"));
+    // A run without its trace, or two traces for one run, is an input error.
+    let mut bad = cal.clone();
+    bad["targets"][0]["traces"].as_array_mut().unwrap().pop();
+    let q = write(&dir, "bad.json", &bad);
+    input_error(
+        &["calibrate", &q, "--out", out.to_str().unwrap()],
+        "targets[0]: traces: run 3 has no trace (every run of the design needs one)",
+    );
+    bad["targets"][0]["traces"][1]["run"] = json!(1);
+    let q = write(&dir, "bad.json", &bad);
+    input_error(
+        &["calibrate", &q, "--out", out.to_str().unwrap()],
+        "targets[0]: traces[1].run: run 1 has a trace already",
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

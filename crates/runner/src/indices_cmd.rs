@@ -136,6 +136,7 @@ pub fn run(a: &IndicesArgs) -> anyhow::Result<String> {
         stable_torque_nm: a.stable_torque_nm,
         stable_samples: a.stable_samples,
         ground_m_per_rad: ground,
+        impact_span_s: hmcvt_sim::SimOptions::for_transmission(&t).impact_span_s,
     };
     let m = measure(&tr, &opts).map_err(|(place, msg)| match place {
         Place::File => input(format!("{origin}: {msg}")),
@@ -154,7 +155,7 @@ pub fn run(a: &IndicesArgs) -> anyhow::Result<String> {
         dt_s: m.dt_s,
         samples: m.samples,
         window_start_s: m.window_start_s,
-        impact_span_s: hmcvt_sim::SimOptions::default().impact_span_s,
+        impact_span_s: opts.impact_span_s,
         stable_speed_source: source(a.stable_speed_rpm),
         stable_torque_source: source(a.stable_torque_nm),
         hm_ratio: m.hm_ratio,

@@ -27,6 +27,9 @@ pub struct MeasureOptions {
     pub stable_samples: usize,
     /// Ground speed per output shaft rad (wheel radius / axle ratio), m.
     pub ground_m_per_rad: f64,
+    /// Span h of the impact difference, s (the transmission's measuring
+    /// definition, [`SimOptions::for_transmission`]).
+    pub impact_span_s: f64,
 }
 
 /// The indices of a trace and how they were obtained.
@@ -138,8 +141,8 @@ fn mean_of_last(v: &[f64], n: usize) -> f64 {
 
 /// Samples the impact (jerk) difference spans, each side, on a grid of
 /// spacing `dt_s`; the simulator's rule.
-fn impact_half_width(dt_s: f64) -> usize {
-    ((SimOptions::default().impact_span_s / dt_s).round() as usize).max(1)
+fn impact_half_width(span_s: f64, dt_s: f64) -> usize {
+    ((span_s / dt_s).round() as usize).max(1)
 }
 
 /// The indices of `tr`. Errors are messages for the caller to place
@@ -155,7 +158,7 @@ pub fn measure(tr: &MeasuredTrace, o: &MeasureOptions) -> Result<Measured, (Plac
         ));
     }
     let (g, resampled) = grid(tr).map_err(|e| (Place::File, e))?;
-    let m = impact_half_width(g.dt_s);
+    let m = impact_half_width(o.impact_span_s, g.dt_s);
     if g.t_s.len() < 2 * m + 1 {
         return Err((
             Place::File,
@@ -163,7 +166,7 @@ pub fn measure(tr: &MeasuredTrace, o: &MeasureOptions) -> Result<Measured, (Plac
                 "{} samples on a {} ms grid; the impact (±{} ms) needs at least {}",
                 g.t_s.len(),
                 g.dt_s * 1e3,
-                SimOptions::default().impact_span_s * 1e3,
+                o.impact_span_s * 1e3,
                 2 * m + 1
             ),
         ));
@@ -211,7 +214,7 @@ pub fn measure(tr: &MeasuredTrace, o: &MeasureOptions) -> Result<Measured, (Plac
     let opt = SimOptions::default();
     let mut meter = IndexMeter::new(IndexSettings {
         dt_s: g.dt_s,
-        impact_span_s: opt.impact_span_s,
+        impact_span_s: o.impact_span_s,
         shift_band: opt.shift_band,
         window_start_s: start,
         stable_output_rad_s: nbar_rpm / RPM_PER_RAD_S,

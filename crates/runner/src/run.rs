@@ -61,7 +61,12 @@ pub struct DesignRun {
 /// The value of a design quantity in a simulated shift; `None` where the
 /// shift does not define it (no shift time when the speed never left its band).
 pub fn quantity(o: &Outcome, q: Quantity) -> Option<f64> {
-    let i = &o.indices;
+    quantity_of(&o.indices, q)
+}
+
+/// The value of a design quantity in a shift's indices (simulated or
+/// measured from a trace).
+pub fn quantity_of(i: &hmcvt_sim::ShiftIndices, q: Quantity) -> Option<f64> {
     Some(match q {
         Quantity::SpeedDropPercent => i.speed_drop_percent,
         Quantity::LoadCoefficient => i.load_coefficient,

@@ -59,9 +59,32 @@ pub struct TargetSpec {
     /// row per run, columns named as the design's indices.
     #[serde(default)]
     pub responses_file: Option<String>,
+    /// Measured traces instead of responses: one trace CSV per run (as
+    /// `hmcvt indices` reads them), relative to the calibration file. Their
+    /// indices are measured at every evaluation with the candidate
+    /// transmission's definitions (the impact span, the final drive), the
+    /// window from the run's first command; like `responses_file` they
+    /// replace every published figure of the design.
+    #[serde(default)]
+    pub traces: Vec<TraceSpec>,
+    /// The traces' column names, in `hmcvt indices --columns` syntax
+    /// (`time=t,output_speed=n_out,…`); default the names `hmcvt simulate
+    /// --trace` writes.
+    #[serde(default)]
+    pub trace_columns: Option<String>,
     /// Weight of this design in the loss.
     #[serde(default = "one")]
     pub weight: f64,
+}
+
+/// One measured trace of a target design.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TraceSpec {
+    /// The design's run (1-based) the trace was measured on.
+    pub run: usize,
+    /// The trace CSV, relative to the calibration file.
+    pub file: String,
 }
 
 fn one() -> f64 {
@@ -135,6 +158,8 @@ pub struct Target {
     pub weight: f64,
     /// Where its figures come from (`published` or the responses file).
     pub figures: String,
+    /// Measured traces, in run order, when the target gives them.
+    pub traces: Option<Vec<crate::indices_csv::MeasuredTrace>>,
 }
 
 /// A calibration file, checked and resolved.
@@ -339,6 +364,58 @@ fn load_target(
         });
         figures = name;
     }
+    let mut traces = None;
+    if !t.traces.is_empty() {
+        if t.responses_file.is_some() {
+            return Err(err("give responses_file or traces, not both".into()));
+        }
+        let columns = crate::indices_csv::Columns::parse(t.trace_columns.as_deref().unwrap_or(""))
+            .map_err(|e| err(format!("trace_columns: {e}")))?;
+        let runs = loaded.runs.len();
+        let mut by_run: Vec<Option<crate::indices_csv::MeasuredTrace>> = vec![None; runs];
+        for (i, tr) in t.traces.iter().enumerate() {
+            if !(1..=runs).contains(&tr.run) {
+                return Err(err(format!(
+                    "traces[{i}].run: run {} does not exist (1 to {runs})",
+                    tr.run
+                )));
+            }
+            if by_run[tr.run - 1].is_some() {
+                return Err(err(format!(
+                    "traces[{i}].run: run {} has a trace already",
+                    tr.run
+                )));
+            }
+            let m = crate::indices_csv::read(&base_dir.join(&tr.file), &columns)
+                .map_err(|e| err(format!("traces[{i}].file: {e}")))?;
+            by_run[tr.run - 1] = Some(m);
+        }
+        if let Some(k) = by_run.iter().position(Option::is_none) {
+            return Err(err(format!(
+                "traces: run {} has no trace (every run of the design needs one)",
+                k + 1
+            )));
+        }
+        let traces_in_order: Vec<_> = by_run.into_iter().flatten().collect();
+        // Measured once on the base transmission, so a trace the index code
+        // cannot read is an error now, not a failed evaluation later.
+        let r = super::problem::trace_responses(&loaded, &traces_in_order, base)
+            .map_err(|(run, e)| err(format!("traces (run {run}): {e}")))?;
+        loaded.published_responses = Some(r);
+        loaded.published_analysis = None;
+        loaded.design.published = Some(design::PublishedFigures {
+            source: format!("measured traces ({} runs)", traces_in_order.len()),
+            responses_file: None,
+            analysis_file: None,
+            run_figures: Vec::new(),
+            sequence: None,
+            best_run: None,
+            notes: Vec::new(),
+            inconsistencies: Vec::new(),
+        });
+        figures = "measured traces".into();
+        traces = Some(traces_in_order);
+    }
     if loaded.design.published.is_none() {
         return Err(err(format!(
             "design: {} has no published figures and no responses_file is given: nothing to fit",
@@ -349,5 +426,6 @@ fn load_target(
         loaded,
         weight: t.weight,
         figures,
+        traces,
     })
 }

@@ -31,10 +31,61 @@ pub fn values(params: &[Resolved], u: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// The responses of measured traces (one per run, in run order) under the
+/// measuring definitions of `t`: the simulator's index code on each trace,
+/// from the run's first command, n̄ and T̄ the mean of the last samples.
+/// The error names the run.
+pub fn trace_responses(
+    loaded: &crate::design::Loaded,
+    traces: &[crate::indices_csv::MeasuredTrace],
+    t: &Transmission,
+) -> Result<crate::responses::Responses, (usize, String)> {
+    let fd = &t.load.final_drive;
+    let span = hmcvt_sim::SimOptions::for_transmission(t).impact_span_s;
+    let d = &loaded.design;
+    let mut values = vec![Vec::with_capacity(traces.len()); d.indices.len()];
+    for (plan, tr) in loaded.runs.iter().zip(traces) {
+        let from = plan
+            .commands
+            .iter()
+            .map(|c| c.1)
+            .fold(f64::INFINITY, f64::min);
+        let o = crate::indices_trace::MeasureOptions {
+            from_s: from.is_finite().then_some(from),
+            stable_speed_rpm: None,
+            stable_torque_nm: None,
+            stable_samples: crate::indices_cmd::STABLE_SAMPLES,
+            ground_m_per_rad: fd.wheel_radius_m / fd.axle_ratio,
+            impact_span_s: span,
+        };
+        let m = crate::indices_trace::measure(tr, &o).map_err(|(_, e)| (plan.run, e))?;
+        for (k, ix) in d.indices.iter().enumerate() {
+            let v = crate::run::quantity_of(&m.indices, ix.quantity).ok_or_else(|| {
+                (
+                    plan.run,
+                    format!("index {} is undefined for this trace", ix.name),
+                )
+            })?;
+            values[k].push(v);
+        }
+    }
+    Ok(crate::responses::Responses {
+        names: d.indices.iter().map(|i| i.name.clone()).collect(),
+        values,
+    })
+}
+
 /// One design simulated on `t`, one thread (the caller parallelises).
 pub fn run_target(target: &Target, t: &Transmission) -> anyhow::Result<RunReport> {
     let mut loaded = target.loaded.clone();
     loaded.transmission = t.clone();
+    if let Some(traces) = &target.traces {
+        // Measured with this candidate's definitions (span, final drive).
+        loaded.published_responses = Some(
+            trace_responses(&loaded, traces, t)
+                .map_err(|(run, e)| anyhow::anyhow!("trace of run {run}: {e}"))?,
+        );
+    }
     let cfg = RunConfig {
         jobs: 1,
         trace_rate_hz: None,
