@@ -428,3 +428,17 @@ fn a_known_parameter_is_recovered_from_measured_traces() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_time_budget_stops_after_a_generation_and_says_so() {
+    let dir = scratch("time");
+    let mut v = small(10_000);
+    v["budget"]["time_s"] = json!(0.001);
+    let p = write(&dir, "t.json", &v);
+    let out = dir.join("out");
+    let s = ok(&["calibrate", &p, "--out", out.to_str().unwrap()]);
+    assert!(s.contains("(time budget (0.001 s))"), "{s}");
+    let r: Value = serde_json::from_str(&read(out.join("report.json"))).unwrap();
+    assert_eq!(r["loss"]["evaluations"], json!(6), "one generation of 6");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
