@@ -1,9 +1,13 @@
-//! One F2(N)→F3(P) and one F(H)→F1(P) shift of the reference transmission
-//! and of `designs/hmcvt-compliant.json` (release build, one core): time per
-//! shift, and the solver work.
+//! One F2(N)→F3(P) and one F(H)→F1(P) shift of the reference transmission,
+//! of `designs/hmcvt-compliant.json` and of the calibrated model
+//! `designs/hmcvt-calibrated.json` with its measuring definitions
+//! (`SimOptions::for_transmission`, as `hmcvt reproduce` runs it), release
+//! build, one core: time per shift, and the solver work.
+//!
+//! `cargo bench -p hmcvt-sim --bench shift`
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hmcvt_sim::{OperatingCondition, Shift, Transmission, simulate};
+use hmcvt_sim::{OperatingCondition, Shift, SimOptions, Transmission, simulate_with};
 use std::hint::black_box;
 
 fn shifts() -> [(&'static str, Shift); 2] {
@@ -28,15 +32,23 @@ fn shifts() -> [(&'static str, Shift); 2] {
 fn bench(c: &mut Criterion) {
     let compliant = Transmission::from_json(include_str!("../../../designs/hmcvt-compliant.json"))
         .expect("the compliant transmission parses");
-    for (model, t) in [("", Transmission::reference()), (" compliant", compliant)] {
+    let calibrated =
+        Transmission::from_json(include_str!("../../../designs/hmcvt-calibrated.json"))
+            .expect("the calibrated transmission parses");
+    for (model, t) in [
+        ("", Transmission::reference()),
+        (" compliant", compliant),
+        (" calibrated", calibrated),
+    ] {
         bench_one(c, model, &t);
     }
 }
 
 fn bench_one(c: &mut Criterion, model: &str, t: &Transmission) {
+    let opt = SimOptions::for_transmission(t);
     for (name, shift) in shifts() {
         let name = format!("{name}{model}");
-        let o = simulate(t, &shift).expect("the benchmark shift runs");
+        let o = simulate_with(t, &shift, &opt).expect("the benchmark shift runs");
         eprintln!(
             "{name}: {:.2} s simulated, {} phases, {} steps ({} rejected), {} rhs evaluations, {} events",
             o.end_s - o.start_s,
@@ -47,7 +59,7 @@ fn bench_one(c: &mut Criterion, model: &str, t: &Transmission) {
             o.stats.events
         );
         c.bench_function(&name, |b| {
-            b.iter(|| simulate(black_box(t), black_box(&shift)).unwrap())
+            b.iter(|| simulate_with(black_box(t), black_box(&shift), black_box(&opt)).unwrap())
         });
     }
 }
