@@ -5,10 +5,12 @@
 //! (Dormand–Prince). Prints the largest relative deviation of each index
 //! and the solver work of both.
 //!
-//! `cargo run --release -p hmcvt-runner --example accuracy`
+//! `cargo run --release -p hmcvt-runner --example accuracy [rosw RTOL]`
+//! (`rosw RTOL`: the runs under test with the Rosenbrock–W solver at
+//! rtol = atol = RTOL instead of the default Dormand–Prince settings).
 
 use hmcvt_runner::{embedded, execute, reproduce::Models};
-use hmcvt_sim::integrate::Dopri5;
+use hmcvt_sim::integrate::{Dopri5, Rosw};
 use hmcvt_sim::{RunStats, ShiftIndices, simulate_with, simulate_with_solver};
 use std::time::Instant;
 
@@ -30,6 +32,11 @@ fn add(s: &mut RunStats, o: &RunStats) {
 }
 
 fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().collect();
+    let rosw: Option<f64> = match args.get(1).map(String::as_str) {
+        Some("rosw") => Some(args.get(2).and_then(|r| r.parse().ok()).unwrap_or(1e-6)),
+        _ => None,
+    };
     let models = Models::embedded()?;
     let mut worst = [0.0f64; 5];
     let mut worst_at = vec![String::new(); 5];
@@ -52,7 +59,14 @@ fn main() -> anyhow::Result<()> {
             for plan in &loaded.runs {
                 let shift = execute::shift_of(&loaded, plan);
                 let start = Instant::now();
-                let a = simulate_with(t, &shift, &opt)?;
+                let a = match rosw {
+                    Some(r) => {
+                        let mut tol = opt.solver.tolerances();
+                        (tol.rtol, tol.atol) = (r, r);
+                        simulate_with_solver(t, &shift, &opt, &mut Rosw::new(tol))?
+                    }
+                    None => simulate_with(t, &shift, &opt)?,
+                };
                 secs += start.elapsed().as_secs_f64();
                 runs += 1;
                 let mut d = Dopri5::new(tight.solver.tolerances());

@@ -338,6 +338,14 @@ impl OdeSystem for PhaseSystem<'_> {
         }
     }
 
+    /// The energy and work quadratures (engine, load, leakage, friction
+    /// per clutch, damping per compliance): no right-hand side or event
+    /// function reads them.
+    fn is_quadrature(&self, i: usize) -> bool {
+        let lay = self.layout();
+        (lay.w_engine()..lay.twist(0)).contains(&i) || (lay.w_damping(0)..lay.dim()).contains(&i)
+    }
+
     fn event_count(&self) -> usize {
         self.watches.len()
     }

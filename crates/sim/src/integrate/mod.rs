@@ -10,7 +10,9 @@
 //!
 //! [`Solver`] is the seam for plugging in another method; [`Dopri5`] is the
 //! default (its documentation states the method, the error norm, the step
-//! control and the dense output).
+//! control and the dense output). [`Rosw`], a linearly implicit
+//! Rosenbrock–W method, is the alternative for stiff problems
+//! (docs/model.md §13, "Solver cost of the calibrated model").
 //!
 //! # Event semantics
 //!
@@ -55,10 +57,12 @@
 
 mod dopri5;
 mod events;
+mod rosw;
 #[cfg(test)]
 mod tests;
 
 pub use dopri5::Dopri5;
+pub use rosw::Rosw;
 
 /// A smooth ODE `dy/dt = f(t, y)` with optional event functions `g_i(t, y)`.
 pub trait OdeSystem {
@@ -81,6 +85,15 @@ pub trait OdeSystem {
     /// The crossing direction that fires event `i`.
     fn event_direction(&self, _i: usize) -> Direction {
         Direction::Either
+    }
+
+    /// Whether component `i` is a *quadrature*: a component no right-hand
+    /// side and no event function reads (an energy integral `∫ P dt`).
+    /// None is by default. A solver may use it: [`Rosw`] leaves the
+    /// quadratures out of its Jacobian and its error norm; [`Dopri5`]
+    /// ignores it and counts every component.
+    fn is_quadrature(&self, _i: usize) -> bool {
+        false
     }
 }
 

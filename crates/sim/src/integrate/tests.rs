@@ -15,6 +15,8 @@ struct Sys {
     g: VecFn,
     dirs: Vec<Direction>,
     calls: Cell<usize>,
+    /// Components `quad_from..` are quadratures.
+    quad_from: usize,
 }
 
 impl Sys {
@@ -26,6 +28,7 @@ impl Sys {
             g: Box::new(|_, _, _| {}),
             dirs: vec![],
             calls: Cell::new(0),
+            quad_from: n,
         }
     }
 
@@ -53,6 +56,9 @@ impl OdeSystem for Sys {
     }
     fn event_direction(&self, i: usize) -> Direction {
         self.dirs[i]
+    }
+    fn is_quadrature(&self, i: usize) -> bool {
+        i >= self.quad_from
     }
 }
 
@@ -840,4 +846,188 @@ mod cross_check {
             p.t
         );
     }
+}
+
+// ---- Rosenbrock–W (ROS34PW2) ----
+
+fn run_rosw(
+    solver: &mut Rosw,
+    sys: &dyn OdeSystem,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+) -> (Result<Phase, SolveError>, Vec<(f64, f64)>) {
+    let mut steps = Vec::new();
+    let r = solver.integrate_phase(sys, t0, y0, t_end, &mut |s: &dyn DenseStep| {
+        steps.push((s.t0(), s.t1()))
+    });
+    (r, steps)
+}
+
+#[test]
+fn rosw_error_scales_with_tolerance_at_third_order() {
+    let sys = decay();
+    let y0 = decay_exact(0.0);
+    let mut errs = Vec::new();
+    for rtol in [1e-3, 1e-5, 1e-7] {
+        let atol = rtol * 1e-3;
+        let mut s = Rosw::new(tol(rtol, atol));
+        let p = ok(run_rosw(&mut s, &sys, 0.0, &y0, 5.0).0);
+        assert_eq!((p.end, p.t), (PhaseEnd::Horizon, 5.0));
+        let ex = decay_exact(5.0);
+        let err = (0..3)
+            .map(|i| (p.y[i] - ex[i]).abs() / (atol + rtol * ex[i].abs()))
+            .fold(0.0, f64::max);
+        assert!(err < 10.0, "rtol {rtol}: error {err} tolerance units");
+        errs.push((0..3).map(|i| (p.y[i] - ex[i]).abs()).fold(0.0, f64::max));
+    }
+    for w in errs.windows(2) {
+        assert!(w[1] < w[0] / 20.0, "errors {errs:?}");
+    }
+}
+
+#[test]
+fn rosw_dense_output_is_hermite_and_continuous() {
+    let omega = 2.0;
+    let sys = oscillator(omega);
+    let mut s = Rosw::new(tol(1e-9, 1e-12));
+    let mut worst: f64 = 0.0;
+    let mut ends = Vec::new();
+    let r = s.integrate_phase(&sys, 0.0, &[1.0, 0.0], 3.0, &mut |st: &dyn DenseStep| {
+        let mut y = [0.0; 2];
+        for k in 0..=4 {
+            let t = st.t0() + (st.t1() - st.t0()) * k as f64 / 4.0;
+            st.eval(t, &mut y);
+            worst = worst.max((y[0] - (omega * t).cos()).abs());
+        }
+        let mut a = [0.0; 2];
+        st.eval(st.t0(), &mut a);
+        let mut b = [0.0; 1];
+        st.eval_range(st.t1(), 1, &mut b);
+        let mut full = [0.0; 2];
+        st.eval(st.t1(), &mut full);
+        assert_eq!(b[0], full[1], "eval_range is eval's component, bit for bit");
+        ends.push((st.t0(), a, st.t1(), full));
+    });
+    let p = ok(r);
+    assert!((p.y[0] - (omega * 3.0).cos()).abs() < 1e-6);
+    assert!(worst < 1e-6, "dense output off by {worst}");
+    // Each step starts where the previous one ended, with the same state
+    // (to rounding: the interpolant at θ = 1 is y0 + (y1 − y0)).
+    for w in ends.windows(2) {
+        assert_eq!(w[0].2, w[1].0);
+        for i in 0..2 {
+            assert!((w[0].3[i] - w[1].1[i]).abs() < 1e-15, "{:?}", w);
+        }
+    }
+}
+
+/// Prothero–Robinson `y' = −λ(y − sin t) + cos t`, exact `y = sin t`, with
+/// λ = 10⁵: an explicit method's step is limited to ≈ 3.3/λ.
+fn prothero_robinson() -> Sys {
+    Sys::new(1, |t, y, d| d[0] = -1e5 * (y[0] - t.sin()) + t.cos())
+}
+
+#[test]
+fn rosw_takes_accuracy_steps_where_dopri5_is_stability_limited() {
+    let sys = prothero_robinson();
+    let tols = Tolerances {
+        h_max: 0.1,
+        ..tol(1e-6, 1e-9)
+    };
+    let mut r = Rosw::new(tols);
+    let pr = ok(run_rosw(&mut r, &sys, 0.0, &[0.0], 2.0).0);
+    let mut d = Dopri5::new(tols);
+    let pd = ok(run(&mut d, &sys, 0.0, &[0.0], 2.0).0);
+    assert!((pr.y[0] - 2f64.sin()).abs() < 1e-6, "{}", pr.y[0]);
+    assert!((pd.y[0] - 2f64.sin()).abs() < 1e-6, "{}", pd.y[0]);
+    // Dormand–Prince: at least 2 / (3.3/λ) ≈ 60 000 steps.
+    assert!(pd.stats.accepted > 50_000, "{:?}", pd.stats);
+    assert!(pr.stats.accepted < 200, "{:?}", pr.stats);
+}
+
+#[test]
+fn rosw_counts_its_work_and_leaves_quadratures_out_of_the_jacobian() {
+    // y0' = −y0, y1' = y0² (a quadrature: nothing reads y1).
+    let mut sys = Sys::new(2, |_, y, d| {
+        d[0] = -y[0];
+        d[1] = y[0] * y[0];
+    });
+    sys.quad_from = 1;
+    let mut s = Rosw::new(tol(1e-8, 1e-10));
+    let p = ok(run_rosw(&mut s, &sys, 0.0, &[1.0, 0.0], 2.0).0);
+    let st = p.stats;
+    // f(t0, y0), one Jacobian column, 3 per attempted step, 1 per accepted.
+    assert_eq!(
+        st.rhs_evals,
+        1 + 1 + 3 * (st.accepted + st.rejected) + st.accepted
+    );
+    assert_eq!(st.rhs_evals, sys.calls.get());
+    assert!((p.y[0] - (-2f64).exp()).abs() < 1e-7);
+    // ∫ e^{−2t} dt over [0, 2].
+    assert!(
+        (p.y[1] - (1.0 - (-4f64).exp()) / 2.0).abs() < 1e-7,
+        "{}",
+        p.y[1]
+    );
+    // Every component a quadrature: nothing to control.
+    sys.quad_from = 0;
+    assert!(matches!(
+        run_rosw(&mut s, &sys, 0.0, &[1.0, 0.0], 2.0).0,
+        Err(SolveError::Invalid(_))
+    ));
+}
+
+#[test]
+fn rosw_locates_events_and_seeds_the_next_phase() {
+    let mut s = Rosw::new(Tolerances {
+        event_tol: 1e-12,
+        ..tol(1e-9, 1e-12)
+    });
+    let (r, steps) = run_rosw(&mut s, &ball(0.0), 0.0, &[10.0, 0.0], 10.0);
+    let p = ok(r);
+    let t_hit = (2.0 * 10.0 / 9.81f64).sqrt();
+    assert_eq!(p.end, PhaseEnd::Event { index: 0 });
+    assert!((p.t - t_hit).abs() < 1e-9, "hit at {} vs {t_hit}", p.t);
+    assert!(p.y[0] <= 0.0);
+    assert_eq!(steps.last().map(|s| s.1), Some(p.t));
+    assert_eq!(s.simultaneous_events(), &[0]);
+    // The proposed step seeds the next phase: no first-step guess.
+    let h = s.next_step().expect("a step was taken");
+    s.set_initial_step(Some(h));
+    let (r, steps) = run_rosw(&mut s, &ball(0.0), 0.0, &[10.0, 0.0], 0.5);
+    ok(r);
+    assert_eq!(
+        steps[0].1 - steps[0].0,
+        h.min(0.5),
+        "the first step is the seed"
+    );
+}
+
+#[test]
+fn rosw_rejects_invalid_requests_and_non_finite_states() {
+    let sys = decay();
+    let mut s = Rosw::new(tol(1e-6, 1e-9));
+    let bad = |r: Result<Phase, SolveError>| matches!(r, Err(SolveError::Invalid(_)));
+    assert!(bad(run_rosw(&mut s, &sys, 0.0, &[1.0], 1.0).0));
+    assert!(bad(run_rosw(&mut s, &sys, 1.0, &[1.0, 1.0, 1.0], 0.0).0));
+    let mut s = Rosw::new(tol(-1.0, 1e-9));
+    assert!(bad(run_rosw(&mut s, &sys, 0.0, &[1.0, 1.0, 1.0], 1.0).0));
+    let mut s = Rosw::new(tol(1e-6, 1e-9));
+    assert!(matches!(
+        run_rosw(&mut s, &sys, 0.0, &[f64::NAN, 1.0, 1.0], 1.0).0,
+        Err(SolveError::NonFinite { .. })
+    ));
+    // A blow-up in finite time: y' = y², y(0) = 1, singular at t = 1.
+    let blow = Sys::new(1, |_, y, d| d[0] = y[0] * y[0]);
+    let r = run_rosw(&mut s, &blow, 0.0, &[1.0], 2.0).0;
+    assert!(
+        matches!(
+            r,
+            Err(SolveError::StepSizeUnderflow { .. }
+                | SolveError::NonFinite { .. }
+                | SolveError::TooManySteps { .. })
+        ),
+        "{r:?}"
+    );
 }

@@ -32,7 +32,7 @@ fn oscillator(j_m: f64, j_b: f64, k: f64, d: f64) -> Transmission {
   ],
   "gear_pairs": [ {{ "name": "pump", "a": "a", "b": "pump", "ratio": "1" }} ],
   "friction_materials": {{ "flat": {{ "static_coefficient": 0.13, "kinetic": {{ "slip_speed_rad_s": [0.0], "coefficient": [0.1] }} }} }},
-  "actuators": {{ "v": {{ "delay_s": 0.02, "fill_volume_l": 0.01, "compliance_l_per_bar": 0.002, "release_rate_bar_s": 1000000.0, "kiss_pressure_bar": 1.0 }} }},
+  "actuators": {{ "v": {{ "delay_s": 0.02, "fill_volume_l": 0.01, "compliance_l_per_bar": 0.002, "release_rate_bar_s": 100000.0, "kiss_pressure_bar": 1.0 }} }},
   "clutches": [
     {{ "name": "K1", "a": {{ "body": "a" }}, "b": {{ "body": "m" }}, "outer_radius_m": 0.08, "inner_radius_m": 0.06, "friction_surfaces": 2, "material": "flat", "actuator": "v", "drag_nm_s_per_rad": 0.0 }},
     {{ "name": "K2", "a": {{ "body": "a", "ratio": "two" }}, "b": {{ "body": "m" }}, "outer_radius_m": 0.08, "inner_radius_m": 0.06, "friction_surfaces": 2, "material": "flat", "actuator": "v", "drag_nm_s_per_rad": 0.0 }}
