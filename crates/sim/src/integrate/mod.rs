@@ -125,6 +125,9 @@ pub struct Tolerances {
     pub event_tol: f64,
 }
 
+/// The integrator's own default, for using it on its own (its unit tests,
+/// `benches/dopri5.rs`). A simulation never uses it: it integrates with
+/// [`crate::SolverSettings::tolerances`] (rtol = atol = 10⁻⁶ by default).
 impl Default for Tolerances {
     fn default() -> Self {
         Self {
