@@ -64,6 +64,10 @@ pub struct ReproduceArgs {
     /// depend on it.
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
+    /// Name every design as it runs and every file as it is written (on
+    /// stderr).
+    #[arg(long, short)]
+    pub verbose: bool,
 }
 
 /// The documents `hmcvt schema` describes.
@@ -245,6 +249,10 @@ pub struct RunArgs {
     /// Write each run's trace (CSV) and plot (SVG) into this directory.
     #[arg(long)]
     pub trace: Option<PathBuf>,
+    /// Also write the report as one self-contained HTML page (tables and
+    /// plots inlined; open it in a browser).
+    #[arg(long, value_name = "FILE")]
+    pub html: Option<PathBuf>,
     /// Treatment of failed runs of an orthogonal array.
     #[arg(long, value_enum, default_value_t = MissingArg::Skip)]
     pub missing: MissingArg,

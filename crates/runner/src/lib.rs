@@ -26,6 +26,7 @@ pub mod json_input;
 pub mod output;
 pub mod plot;
 pub mod published;
+pub mod render;
 pub mod report;
 pub mod reproduce;
 pub mod reproduce_readme;
@@ -125,7 +126,8 @@ fn run_command(args: &cli::RunArgs) -> anyhow::Result<String> {
     };
     let cfg = run::RunConfig {
         jobs: args.jobs,
-        trace_rate_hz: args.trace.as_ref().map(|_| output::TRACE_RATE_HZ),
+        trace_rate_hz: (args.trace.is_some() || args.html.is_some())
+            .then_some(output::TRACE_RATE_HZ),
         missing: match args.missing {
             cli::MissingArg::Skip => run::Missing::Skip,
             cli::MissingArg::Mean => run::Missing::Mean,
@@ -134,6 +136,11 @@ fn run_command(args: &cli::RunArgs) -> anyhow::Result<String> {
     let done = run::run_design(&loaded, &cfg)?;
     if let Some(dir) = &args.trace {
         output::write_traces(dir, &loaded, &done)?;
+    }
+    if let Some(path) = &args.html {
+        let plots = reproduce::plots(&loaded, &done)?;
+        let html = render::html::run::page(&done.report, &plots);
+        output::write_file(path, html.as_bytes())?;
     }
     let text = match args.format {
         cli::RunFormat::Json => serde_json::to_string_pretty(&done.report)? + "\n",
@@ -144,12 +151,19 @@ fn run_command(args: &cli::RunArgs) -> anyhow::Result<String> {
 }
 
 fn reproduce_command(args: &cli::ReproduceArgs) -> anyhow::Result<String> {
-    let done = reproduce::run_all(args.jobs, &|path| eprintln!("running {path}"))?;
+    let verbose = args.verbose;
+    let done = reproduce::run_all(args.jobs, &|path| {
+        if verbose {
+            eprintln!("running {path}");
+        }
+    })?;
     let files = reproduce::write_all(&args.out_dir, &done)?;
-    for f in &files {
-        eprintln!("wrote {}", args.out_dir.join(f).display());
+    if verbose {
+        for f in &files {
+            eprintln!("wrote {}", args.out_dir.join(f).display());
+        }
     }
-    Ok(String::new())
+    reproduce::summary(&done, &args.out_dir, files.len())
 }
 
 fn run_continuous(

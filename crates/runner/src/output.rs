@@ -62,8 +62,9 @@ pub fn trace_csv(trace: &Trace) -> String {
     s
 }
 
-/// Shaft speeds, output torque and output impact against time, with the
-/// clutch commands as markers: the study's Figures 12, 15 and 16.
+/// Shaft speeds, output torque, output impact and the commanded clutches'
+/// pressures against time, with the clutch commands as markers: the study's
+/// Figures 12, 15 and 16.
 pub fn shift_svg(
     title: &str,
     outcome: &Outcome,
@@ -118,6 +119,29 @@ pub fn shift_svg(
             }],
         },
     ];
+    // The pressures of the commanded clutches, in the trace's clutch order.
+    let pressures: Vec<Series> = trace
+        .clutch_names
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| commands.iter().any(|(x, _)| x == *c))
+        .map(|(k, c)| Series {
+            name: c.clone(),
+            points: trace
+                .rows
+                .iter()
+                .map(|r| (r.t_s, r.clutch_pressure_bar.get(k).copied().unwrap_or(0.0)))
+                .collect(),
+        })
+        .collect();
+    let mut panels = panels;
+    if !pressures.is_empty() {
+        panels.push(Panel {
+            title: "clutch pressures".into(),
+            y_label: "pressure (bar)".into(),
+            series: pressures,
+        });
+    }
     let markers: Vec<Marker> = commands
         .iter()
         .map(|(c, t)| Marker {
@@ -125,7 +149,8 @@ pub fn shift_svg(
             label: c.clone(),
         })
         .collect();
-    let svg = time_plot_with_markers(title, "time (s)", &panels, &markers, (900, 720))
+    let height = if panels.len() > 3 { 940 } else { 720 };
+    let svg = time_plot_with_markers(title, "time (s)", &panels, &markers, (900, height))
         .map_err(|e| anyhow::anyhow!("plot of {title}: {e}"))?;
     Ok(Some(svg))
 }

@@ -18,6 +18,7 @@ use crate::design::Loaded;
 use crate::embedded;
 use crate::output::{self, write_file};
 use crate::plot::{FactorEffect, MainEffects, main_effects_plot};
+use crate::render::html::run::{Plot, Plots};
 use crate::report::AnalyzeReport;
 use crate::run::{self, DesignRun, Missing, RunConfig};
 use crate::run_report::RunReport;
@@ -114,8 +115,10 @@ pub fn write_all(dir: &Path, done: &[Done]) -> anyhow::Result<Vec<String>> {
             .map_err(|e| crate::error::input(format!("{}: cannot create: {e}", d.display())))?;
     }
     let mut written = Vec::new();
+    let mut all_plots = Vec::new();
     let mut put = |name: String, bytes: &[u8]| put_file(dir, &mut written, name, bytes);
     for d in done {
+        let mut plots = Plots::default();
         match d {
             Done::Runs(loaded, run, beside) => {
                 let name = &loaded.design.name;
@@ -136,26 +139,11 @@ pub fn write_all(dir: &Path, done: &[Done]) -> anyhow::Result<Vec<String>> {
                     format!("{name}.md"),
                     run_table::render(r, Style::Markdown).as_bytes(),
                 )?;
-                if let Some(a) = &r.analysis {
-                    let svg = effects_svg(&loaded.design.title, a)?;
-                    put(format!("{name}-effects.svg"), svg.as_bytes())?;
+                let (plots_of, files) = plots_and_files(loaded, run)?;
+                for (file, svg) in files {
+                    put(file, svg.as_bytes())?;
                 }
-                if let (Some(c), Some(Ok(o))) = (&r.confirmation, &run.confirmation) {
-                    let commands = c.schedule();
-                    let title = format!("{name}: confirmation run {}", c.levels);
-                    if let Some(svg) = output::shift_svg(&title, o, &commands)? {
-                        put(format!("{name}-confirmation.svg"), svg.as_bytes())?;
-                    }
-                }
-                if !loaded.orthogonal {
-                    for (plan, o) in loaded.runs.iter().zip(&run.outcomes) {
-                        let Ok(o) = o else { continue };
-                        let title = format!("{name}: run {}", plan.run);
-                        if let Some(svg) = output::shift_svg(&title, o, &plan.commands)? {
-                            put(format!("{name}-run-{:02}.svg", plan.run), svg.as_bytes())?;
-                        }
-                    }
-                }
+                plots = plots_of;
             }
             Done::Continuous(loaded, c) => {
                 let name = &loaded.design.name;
@@ -170,13 +158,125 @@ pub fn write_all(dir: &Path, done: &[Done]) -> anyhow::Result<Vec<String>> {
                 if let Ok(o) = &c.outcome {
                     let svg = crate::continuous_table::svg(&loaded.design.title, o)?;
                     put(format!("{name}.svg"), svg.as_bytes())?;
+                    plots.runs.push(Plot {
+                        caption: format!(
+                            "{name}.svg: the whole continuous run against time (s): shaft speeds (r/min), output torque (N·m) and the displacement ratio e (–); the vertical lines mark the range changes."
+                        ),
+                        alt: format!("Time plot of the continuous run {}", loaded.design.title),
+                        svg,
+                    });
                 }
             }
         }
+        all_plots.push(plots);
     }
     let readme = crate::reproduce_readme::render(done, &written)?;
     put_file(dir, &mut written, "README.md".into(), readme.as_bytes())?;
+    let html = crate::render::html::reproduce::page(
+        done,
+        &all_plots,
+        &crate::reproduce_readme::conclusions(done)?,
+        &crate::reproduce_readme::standings(done),
+    );
+    put_file(dir, &mut written, "index.html".into(), html.as_bytes())?;
     Ok(written)
+}
+
+/// The plots of a design (`<name>-effects.svg`, `<name>-confirmation.svg`,
+/// `<name>-run-NN.svg` of an explicit-run design) and the files they are
+/// written to, in writing order.
+fn plots_and_files(
+    loaded: &Loaded,
+    run: &DesignRun,
+) -> anyhow::Result<(Plots, Vec<(String, String)>)> {
+    let name = &loaded.design.name;
+    let r = &run.report;
+    let mut plots = Plots::default();
+    let mut files = Vec::new();
+    if let Some(a) = &r.analysis {
+        let svg = effects_svg(&loaded.design.title, a)?;
+        files.push((format!("{name}-effects.svg"), svg.clone()));
+        plots.effects = Some(svg);
+    }
+    if let (Some(c), Some(Ok(o))) = (&r.confirmation, &run.confirmation) {
+        let commands = c.schedule();
+        let title = format!("{name}: confirmation run {}", c.levels);
+        if let Some(svg) = output::shift_svg(&title, o, &commands)? {
+            let file = format!("{name}-confirmation.svg");
+            files.push((file.clone(), svg.clone()));
+            plots.confirmation = Some(shift_plot(
+                &format!("the confirmation run {}", c.levels),
+                &file,
+                svg,
+            ));
+        }
+    }
+    if !loaded.orthogonal {
+        for (plan, o) in loaded.runs.iter().zip(&run.outcomes) {
+            let Ok(o) = o else { continue };
+            let title = format!("{name}: run {}", plan.run);
+            if let Some(svg) = output::shift_svg(&title, o, &plan.commands)? {
+                let file = format!("{name}-run-{:02}.svg", plan.run);
+                files.push((file.clone(), svg.clone()));
+                plots
+                    .runs
+                    .push(shift_plot(&format!("run {}", plan.run), &file, svg));
+            }
+        }
+    }
+    Ok((plots, files))
+}
+
+/// The plots of a design run for its HTML page (`hmcvt run --html`).
+pub fn plots(loaded: &Loaded, run: &DesignRun) -> anyhow::Result<Plots> {
+    Ok(plots_and_files(loaded, run)?.0)
+}
+
+/// The terminal summary of `hmcvt reproduce`: the conclusions and where
+/// the report is.
+pub fn summary(done: &[Done], dir: &Path, files: usize) -> anyhow::Result<String> {
+    let c = crate::reproduce_readme::conclusions(done)?;
+    let st = Style::Terminal;
+    let plain = |s: &str| s.replace('`', "");
+    let word = |a: bool| if a { "agree" } else { "differ" };
+    let mut t = st.table(
+        ["Question", "Study", "This model", "", "Reference", ""]
+            .map(String::from)
+            .to_vec(),
+    );
+    for (m, r) in c.model.iter().zip(&c.reference) {
+        t.add_row(vec![
+            m.question.clone(),
+            plain(&m.study),
+            plain(&m.model),
+            word(m.agree).to_string(),
+            plain(&r.model),
+            word(r.agree).to_string(),
+        ]);
+    }
+    let agree = c.model.iter().filter(|x| x.agree).count();
+    let ref_agree = c.reference.iter().filter(|x| x.agree).count();
+    Ok(format!(
+        "{t}\n{agree} of {} conclusions agree with the study on this model (calibrated), {ref_agree} of {} on the reference (uncalibrated).\nReport: {} (open it in a browser); {files} files in {}, tables in {}\n",
+        c.model.len(),
+        c.reference.len(),
+        dir.join("index.html").display(),
+        dir.display(),
+        dir.join("README.md").display(),
+    ))
+}
+
+/// A shift plot of `what` (e.g. "run 2"), as the page shows it.
+pub fn shift_plot(what: &str, file: &str, svg: String) -> Plot {
+    Plot {
+        caption: format!(
+            "{file}: {what} against time (s): shaft speeds (r/min), output torque (N·m), output impact (m/s³) and the pressures (bar) of the commanded clutches; the vertical lines mark the clutch command times."
+        ),
+        alt: format!(
+            "Shift plot of {what}: input, HM output and output shaft speeds, output torque, output impact and clutch pressures against time, with the clutch command times marked"
+        ),
+        svg,
+    }
 }
 
 fn put_file(

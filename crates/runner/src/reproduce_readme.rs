@@ -44,11 +44,53 @@ fn yes_no(agree: bool) -> &'static str {
 }
 
 /// One row of the conclusions table.
-struct Conclusion {
-    question: String,
-    study: String,
-    model: String,
-    agree: bool,
+pub struct Conclusion {
+    /// Which table and which conclusion.
+    pub question: String,
+    /// The study's (Markdown: a sequence in backticks).
+    pub study: String,
+    /// The model's.
+    pub model: String,
+    /// Whether they agree.
+    pub agree: bool,
+}
+
+/// Every conclusion `reports/README.md` and `reports/index.html` compare.
+pub struct Conclusions {
+    /// This model (the calibrated one) against the study.
+    pub model: Vec<Conclusion>,
+    /// The uncalibrated reference against the study, the same questions.
+    pub reference: Vec<Conclusion>,
+    /// The study's conclusions recomputed from its own published figures.
+    pub own: Vec<Conclusion>,
+    /// The study's own errors, one Markdown line each.
+    pub errors: Vec<String>,
+}
+
+/// The conclusions of the finished designs.
+pub fn conclusions(done: &[Done]) -> anyhow::Result<Conclusions> {
+    let mut c = Conclusions {
+        model: Vec::new(),
+        reference: Vec::new(),
+        own: Vec::new(),
+        errors: Vec::new(),
+    };
+    let mut errors = String::new();
+    for d in done {
+        if let Done::Runs(loaded, run, beside) = d {
+            c.reference.extend(conclusions_of(&beside.reference));
+            c.model.extend(conclusions_of(&run.report));
+            if loaded.published_responses.is_some() || loaded.published_analysis.is_some() {
+                exact_section(loaded, &mut errors, &mut c.own)?;
+            }
+            errors.push_str(&study_errors(loaded));
+        }
+    }
+    c.errors = errors
+        .lines()
+        .map(|l| l.strip_prefix("- ").unwrap_or(l).to_string())
+        .collect();
+    Ok(c)
 }
 
 /// The conclusions a report compares with the study: its switching
@@ -427,7 +469,7 @@ fn published_balance(
 }
 
 /// Figure ids of the analysis pairs in display order, K rows joined.
-fn analysis_rows(pairs: &[&Pair]) -> Vec<(String, String, String)> {
+pub(crate) fn analysis_rows(pairs: &[&Pair]) -> Vec<(String, String, String)> {
     let mut rows: Vec<(String, String, String)> = Vec::new();
     let mut k_rows: Vec<(String, Vec<String>, Vec<String>)> = Vec::new();
     for p in pairs {
@@ -681,7 +723,44 @@ fn fitted_designs(calibration: &str) -> Vec<String> {
 /// The three models' standings, and the held-out figures of the first
 /// calibration.
 fn calibration_section(done: &[Done]) -> anyhow::Result<String> {
-    use crate::calibrate::standing::{Standing, markdown_table};
+    use crate::calibrate::standing::markdown_table;
+    let st = standings(done);
+    let mut s = String::new();
+    writeln!(s, "## The models against the study\n")?;
+    writeln!(
+        s,
+        "Measured on the shipped designs. ρ: Spearman rank correlation of the model's per-run responses with the study's (as each index's goal judges them: |δ| for index I, nominal-the-best at 0), one figure per design; L9 mean / K̄: the model's grand mean over the study's; ρ of R: rank correlation of the factors' ranges with the study's (Tables 9, 10 publish no per-run responses).\n"
+    )?;
+    s.push_str(&markdown_table(&st.models));
+    writeln!(
+        s,
+        "\nHeld out: the first calibration fits only {}; the other designs were never seen by it:\n",
+        st.fitted
+            .iter()
+            .map(|f| format!("`{f}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )?;
+    s.push_str(&markdown_table(&st.held_out));
+    s.push('\n');
+    Ok(s)
+}
+
+/// The three models' standings against the study, and the first
+/// calibration's on its fitted and held-out designs.
+pub struct Standings {
+    /// Reference, first calibration, this model.
+    pub models: Vec<(String, crate::calibrate::standing::Standing)>,
+    /// The designs the first calibration fits.
+    pub fitted: Vec<String>,
+    /// The first calibration on its fitted and held-out designs, and the
+    /// reference on the same held-out ones.
+    pub held_out: Vec<(String, crate::calibrate::standing::Standing)>,
+}
+
+/// The standings of the finished designs.
+pub fn standings(done: &[Done]) -> Standings {
+    use crate::calibrate::standing::Standing;
     let runs: Vec<(&Loaded, &RunReport, &crate::reproduce::Beside)> = done
         .iter()
         .filter_map(|d| match d {
@@ -691,12 +770,6 @@ fn calibration_section(done: &[Done]) -> anyhow::Result<String> {
         .collect();
     let fitted = fitted_designs(crate::embedded::FIT_CALIBRATION);
     let is_fitted = |l: &Loaded| fitted.iter().any(|f| f == &l.origin);
-    let mut s = String::new();
-    writeln!(s, "## The models against the study\n")?;
-    writeln!(
-        s,
-        "Measured on the shipped designs. ρ: Spearman rank correlation of the model's per-run responses with the study's (as each index's goal judges them: |δ| for index I, nominal-the-best at 0), one figure per design; L9 mean / K̄: the model's grand mean over the study's; ρ of R: rank correlation of the factors' ranges with the study's (Tables 9, 10 publish no per-run responses).\n"
-    )?;
     let rows = vec![
         (
             "Reference (uncalibrated)".to_string(),
@@ -711,16 +784,6 @@ fn calibration_section(done: &[Done]) -> anyhow::Result<String> {
             Standing::of(runs.iter().map(|(l, r, _)| (*l, *r))),
         ),
     ];
-    s.push_str(&markdown_table(&rows));
-    writeln!(
-        s,
-        "\nHeld out: the first calibration fits only {}; the other designs were never seen by it:\n",
-        fitted
-            .iter()
-            .map(|f| format!("`{f}`"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    )?;
     let split = vec![
         (
             "Tables 3–7 model, fitted designs".to_string(),
@@ -747,7 +810,9 @@ fn calibration_section(done: &[Done]) -> anyhow::Result<String> {
             ),
         ),
     ];
-    s.push_str(&markdown_table(&split));
-    s.push('\n');
-    Ok(s)
+    Standings {
+        models: rows,
+        fitted,
+        held_out: split,
+    }
 }

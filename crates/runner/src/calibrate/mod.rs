@@ -14,7 +14,7 @@
 //!    ([`report`]) of every target and held-out design before and after.
 //!
 //! Output folder (`--out`, default `calibration/<name>`): `transmission.json`,
-//! `report.json`, `report.md`, `loss.svg` and `evaluations.jsonl` (the
+//! `report.json`, `report.md`, `report.html`, `loss.svg` and `evaluations.jsonl` (the
 //! checkpoint). stdout gets the summary; progress goes to stderr.
 
 pub mod file;
@@ -324,7 +324,12 @@ pub fn command(args: &CalibrateArgs) -> anyhow::Result<String> {
         (serde_json::to_string_pretty(r)? + "\n").as_bytes(),
     )?;
     write_file(&out.join("report.md"), report::markdown(r).as_bytes())?;
-    write_file(&out.join("loss.svg"), report::loss_svg(r)?.as_bytes())?;
+    let loss = report::loss_svg(r)?;
+    write_file(&out.join("loss.svg"), loss.as_bytes())?;
+    write_file(
+        &out.join("report.html"),
+        crate::render::html::calibrate::page(r, &loss).as_bytes(),
+    )?;
     Ok(summary(r, &out))
 }
 

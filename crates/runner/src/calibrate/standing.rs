@@ -138,25 +138,37 @@ fn cells(list: &[(String, Vec<Option<f64>>)], fmt: impl Fn(f64) -> String) -> St
         .join(", ")
 }
 
+/// The column headings of a standings table.
+pub const HEADER: [&str; 7] = [
+    "Model",
+    "Conclusions agree",
+    "Reduced schemes (same set)",
+    "ρ per run (Tables 3–6)",
+    "L9 mean / study K̄",
+    "ρ of R (Tables 9, 10)",
+    "Failed runs",
+];
+
+/// The cells of one model's row, after its name (Markdown and HTML alike).
+pub fn row_cells(st: &Standing) -> [String; 6] {
+    [
+        format!("{} of {}", st.conclusions.0, st.conclusions.1),
+        format!("{} of {}", st.schemes.0, st.schemes.1),
+        cells(&st.spearman, |v| format!("{v:+.2}")),
+        cells(&st.mean_ratio, |v| format!("{v:.2}")),
+        cells(&st.r_spearman, |v| format!("{v:+.2}")),
+        format!("{} of {}", st.failed.0, st.failed.1),
+    ]
+}
+
 /// A Markdown table of several models' standings.
 pub fn markdown_table(rows: &[(String, Standing)]) -> String {
-    let mut s = String::from(
-        "| Model | Conclusions agree | Reduced schemes (same set) | ρ per run (Tables 3–6) | L9 mean / study K̄ | ρ of R (Tables 9, 10) | Failed runs |\n|---|---|---|---|---|---|---|\n",
+    let mut s = format!(
+        "| {} |\n|---|---|---|---|---|---|---|\n",
+        HEADER.join(" | ")
     );
     for (name, st) in rows {
-        let _ = writeln!(
-            s,
-            "| {name} | {} of {} | {} of {} | {} | {} | {} | {} of {} |",
-            st.conclusions.0,
-            st.conclusions.1,
-            st.schemes.0,
-            st.schemes.1,
-            cells(&st.spearman, |v| format!("{v:+.2}")),
-            cells(&st.mean_ratio, |v| format!("{v:.2}")),
-            cells(&st.r_spearman, |v| format!("{v:+.2}")),
-            st.failed.0,
-            st.failed.1,
-        );
+        let _ = writeln!(s, "| {name} | {} |", row_cells(st).join(" | "));
     }
     s
 }

@@ -227,8 +227,8 @@ fn list_missing(dir: &Path, format: MissingFormat) -> anyhow::Result<String> {
     })
 }
 
-/// Checks a directory's records and writes `report.json`, `report.md` and
-/// `optimal.svg`; returns the summary tables.
+/// Checks a directory's records and writes `report.json`, `report.md`,
+/// `report.html` and `optimal.svg`; returns the summary tables.
 pub fn merge_dir(dir: &Path) -> anyhow::Result<String> {
     let sweep = merge::load_manifest(dir)?;
     let head = report::head(&sweep);
@@ -338,16 +338,26 @@ pub fn merge_dir(dir: &Path) -> anyhow::Result<String> {
         changes(&sweep, &agg.optimum, &agg.candidates),
         &summary,
     )?;
-    match plot::optimum_map(&sweep, &agg.optimum, &agg.candidates) {
-        Ok(svg) => crate::output::write_file(&dir.join("optimal.svg"), svg.as_bytes())?,
-        Err(e) => eprintln!("{}: no plot: {e}", dir.join("optimal.svg").display()),
-    }
+    let map = match plot::optimum_map(&sweep, &agg.optimum, &agg.candidates) {
+        Ok(svg) => {
+            crate::output::write_file(&dir.join("optimal.svg"), svg.as_bytes())?;
+            Some(svg)
+        }
+        Err(e) => {
+            eprintln!("{}: no plot: {e}", dir.join("optimal.svg").display());
+            None
+        }
+    };
+    let all_changes: Vec<Change> = changes(&sweep, &agg.optimum, &agg.candidates).collect();
+    let html = crate::render::html::sweep::page(&head, &summary, &all_changes, map.as_deref());
+    crate::output::write_file(&dir.join("report.html"), html.as_bytes())?;
     eprintln!(
-        "{}: {} runs merged → {}, {}, {}",
+        "{}: {} runs merged → {}, {}, {}, {}",
         dir.display(),
         cov.records,
         dir.join("report.json").display(),
         dir.join("report.md").display(),
+        dir.join("report.html").display(),
         dir.join("optimal.svg").display()
     );
     let mut out = report::overview(&head, &summary);

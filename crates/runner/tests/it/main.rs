@@ -2,6 +2,7 @@
 //! comparison with published figures. (End-to-end tests of the binary are in
 //! the repository's top-level `tests/`.)
 
+mod browser;
 mod continuous;
 mod design;
 mod plot;

@@ -1,0 +1,223 @@
+//! `reports/index.html`: the conclusions first, then every design.
+
+use super::run::{Plot, Plots};
+use super::{Cell, Page, Table, num, opt};
+use crate::calibrate::standing::{HEADER, Standing, row_cells};
+use crate::continuous_design::ContinuousReport;
+use crate::reproduce::Done;
+use crate::reproduce_readme::{Conclusion, Conclusions, Standings};
+
+/// Markdown's code and emphasis marks dropped: the texts the Markdown
+/// report shares with the page.
+fn plain(s: &str) -> String {
+    s.replace("**", "").replace('`', "")
+}
+
+/// A conclusion's figure: code when the Markdown had it in backticks.
+fn figure_cell(s: &str) -> Cell {
+    if s.starts_with('`') {
+        Cell::code(plain(s))
+    } else {
+        Cell::text(plain(s))
+    }
+}
+
+fn conclusions_table(c: &Conclusions) -> Table {
+    let mut t = Table::new(
+        "The study's conclusions, this model's and the uncalibrated reference's",
+        [
+            "Question",
+            "Study",
+            "This model (calibrated)",
+            "",
+            "Reference (uncalibrated)",
+            "",
+        ]
+        .map(String::from)
+        .to_vec(),
+    );
+    for (m, r) in c.model.iter().zip(&c.reference) {
+        t.rows.push(vec![
+            Cell::text(&m.question),
+            figure_cell(&m.study),
+            figure_cell(&m.model),
+            Cell::Verdict(m.agree),
+            figure_cell(&r.model),
+            Cell::Verdict(r.agree),
+        ]);
+    }
+    t.notes.push(
+        "A sequence agrees when the model's whole schedule (its confirmation run, fixed clutches included) follows the study's order; a best run agrees when the weighted index ranks pick the same run.".into(),
+    );
+    t
+}
+
+fn own_table(own: &[Conclusion]) -> Table {
+    let mut t = Table::new(
+        "The study's conclusions recomputed from its own published figures (weights 1, 2, 3, 3)",
+        ["Question", "Study", "Recomputed", ""]
+            .map(String::from)
+            .to_vec(),
+    );
+    for c in own {
+        t.rows.push(vec![
+            Cell::text(&c.question),
+            figure_cell(&c.study),
+            figure_cell(&c.model),
+            Cell::Verdict(c.agree),
+        ]);
+    }
+    t
+}
+
+fn standings_table(caption: &str, rows: &[(String, Standing)]) -> Table {
+    let mut t = Table::new(caption, HEADER.map(String::from).to_vec());
+    for (name, st) in rows {
+        let mut row = vec![Cell::text(plain(name))];
+        row.extend(row_cells(st).into_iter().map(Cell::Text));
+        t.rows.push(row);
+    }
+    t
+}
+
+fn continuous(p: &mut Page, r: &ContinuousReport, plot: Option<&Plot>) {
+    let d = &r.design;
+    let c = &d.condition;
+    let mut t = Table::new(
+        "Operating condition",
+        [
+            "Ranges",
+            "Stage (s)",
+            "Engine (r/min)",
+            "Load (N·m)",
+            "Main pressure (bar)",
+            "Valve flow (L/min)",
+        ]
+        .map(String::from)
+        .to_vec(),
+    );
+    t.rows.push(vec![
+        Cell::text(d.continuous.ranges.join(" → ")),
+        Cell::num(d.continuous.stage_s.to_string()),
+        Cell::num(c.engine_speed_rpm.to_string()),
+        Cell::num(c.load_torque_nm.to_string()),
+        Cell::num(c.main_pressure_bar.to_string()),
+        Cell::num(c.speed_valve_flow_l_min.to_string()),
+    ]);
+    p.table(&t);
+    if let Some(e) = &r.error {
+        p.para_class("warn", &format!("The run failed: {e}"));
+        return;
+    }
+    let mut t = Table::new(
+        format!(
+            "Range changes, each judged over the {} s hold after it",
+            d.continuous.hold_s
+        ),
+        [
+            "Shift",
+            "At (s)",
+            "e (–)",
+            "Stable speed (r/min)",
+            "I δ (%)",
+            "II γ (–)",
+            "III (m/s³)",
+            "IV (m/s³)",
+            "Shift time (s)",
+            "Min speed (r/min)",
+            "Max torque (N·m)",
+        ]
+        .map(String::from)
+        .to_vec(),
+    );
+    for s in &r.range_changes {
+        let f = &s.figures;
+        t.rows.push(vec![
+            Cell::text(&s.shift),
+            Cell::num(num(s.at_s, 2)),
+            Cell::num(num(f.e, 4)),
+            Cell::num(num(f.stable_output_speed_rpm, 1)),
+            Cell::num(num(f.speed_drop_percent, 2)),
+            Cell::num(num(f.load_coefficient, 3)),
+            Cell::num(num(f.hm_shaft_impact_m_s3, 2)),
+            Cell::num(num(f.output_impact_m_s3, 2)),
+            Cell::num(opt(f.shift_time_s, 3)),
+            Cell::num(num(f.min_output_speed_rpm, 1)),
+            Cell::num(num(f.max_output_torque_nm, 1)),
+        ]);
+    }
+    p.table(&t);
+    if let Some(plot) = plot {
+        p.figure(&plot.svg, &plot.caption, &plot.alt);
+    }
+    if let Some(pb) = &d.published {
+        p.list(
+            &pb.notes
+                .iter()
+                .map(|n| format!("The study ({}): {n}", pb.source))
+                .collect::<Vec<_>>(),
+        );
+    }
+}
+
+/// The page. `plots[k]` are the plots of `done[k]`; `continuous[k]` the
+/// plot of a continuous run.
+pub fn page(done: &[Done], plots: &[Plots], c: &Conclusions, st: &Standings) -> String {
+    let mut p = Page::new();
+    p.section("Conclusions");
+    let agree = c.model.iter().filter(|x| x.agree).count();
+    let ref_agree = c.reference.iter().filter(|x| x.agree).count();
+    p.para_class(
+        "tally",
+        &format!(
+            "{agree} of {} conclusions agree with the study on this model (calibrated), {ref_agree} of {} on the uncalibrated reference.",
+            c.model.len(),
+            c.reference.len()
+        ),
+    );
+    p.table(&conclusions_table(c));
+    p.para(
+        "\"This model\" is the calibrated transmission designs/hmcvt-calibrated.json (hmcvt calibrate designs/calibration/all.json, docs/calibrate.md); the uncalibrated reference is designs/hmcvt-reference.json. The study simulated its HMCVT with parameters it does not publish, so what is compared is the conclusions; the study's range analysis of its own figures is reproduced exactly (reports/README.md).",
+    );
+    p.section("The models against the study");
+    p.table(&standings_table(
+        "Measured on the shipped designs: ρ is the Spearman rank correlation with the study's figures (+1: the same order), one figure per design",
+        &st.models,
+    ));
+    p.table(&standings_table(
+        &format!(
+            "Held out: the first calibration fits only {}; the other designs were never seen by it",
+            st.fitted.join(", ")
+        ),
+        &st.held_out,
+    ));
+    p.table(&own_table(&c.own));
+    for (d, plots) in done.iter().zip(plots) {
+        match d {
+            Done::Runs(loaded, run, _) => {
+                p.section(&loaded.design.title);
+                p.para_class(
+                    "note",
+                    &format!(
+                        "Design {}: {} runs on this model; files {n}.json, {n}.md; the reference's in reference/{n}.json.",
+                        loaded.design.name,
+                        run.report.runs.len(),
+                        n = loaded.design.name
+                    ),
+                );
+                super::run::render(&mut p, &run.report, plots, 3);
+            }
+            Done::Continuous(loaded, c) => {
+                p.section(&loaded.design.title);
+                continuous(&mut p, &c.report, plots.runs.first());
+            }
+        }
+    }
+    p.section("The study's own errors");
+    p.para("Found by recomputing the study's tables from its printed figures (docs/analyze.md); the corrected values are this tool's.");
+    p.list(&c.errors.iter().map(|e| plain(e)).collect::<Vec<_>>());
+    p.finish(
+        "hmcvt: this model beside the study",
+        "Generated by hmcvt reproduce from the designs compiled into the tool; do not edit, regenerate. Every figure is the same as in the JSON and Markdown reports beside this page.",
+    )
+}
