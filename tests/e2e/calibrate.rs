@@ -143,7 +143,13 @@ fn the_result_does_not_depend_on_the_thread_count() {
         ]);
         outs.push(out);
     }
-    for f in ["transmission.json", "report.json", "report.md", "loss.svg"] {
+    for f in [
+        "transmission.json",
+        "report.json",
+        "report.md",
+        "report.html",
+        "loss.svg",
+    ] {
         assert_eq!(read(outs[0].join(f)), read(outs[1].join(f)), "{f}");
     }
     // The calibrated file is a transmission `hmcvt run` takes, with its provenance.

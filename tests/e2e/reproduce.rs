@@ -45,7 +45,26 @@ fn regenerating_the_reports_changes_nothing() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    assert!(out.stdout.is_empty(), "reproduce writes files, not stdout");
+    // stdout: the conclusions and where the report is; no per-file lines
+    // without --verbose.
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        stdout.contains("Zhu et al., Tables 3–6: switching sequence"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("conclusions agree with the study"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains(&format!("Report: {}", dir.join("index.html").display())),
+        "{stdout}"
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let fresh = files(&dir);
     let committed = files(&root().join("reports"));
     let names = |m: &BTreeMap<String, Vec<u8>>| m.keys().cloned().collect::<Vec<_>>();

@@ -28,6 +28,50 @@ fn the_output_does_not_depend_on_the_thread_count() {
 }
 
 #[test]
+fn the_html_page_does_not_depend_on_the_thread_count() {
+    let dir = std::env::temp_dir().join(format!("hmcvt-e2e-run-html-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let page = |jobs: &str| {
+        let path = dir.join(format!("page-{jobs}.html"));
+        let table = ok(&[
+            "run",
+            "designs/f2n-f3p-groups-l9.json",
+            "--jobs",
+            jobs,
+            "--html",
+            path.to_str().unwrap(),
+        ]);
+        assert!(table.contains("Runs"), "the table still goes to stdout");
+        std::fs::read_to_string(&path).unwrap()
+    };
+    let one = page("1");
+    assert!(
+        one == page("2"),
+        "--jobs 1 and --jobs 2 give different pages"
+    );
+    assert!(one.starts_with("<!DOCTYPE html>"));
+    // Self-contained: no reference to anything outside the file.
+    for outside in [
+        "src=",
+        "href=\"http",
+        "<script",
+        "@import",
+        "url(",
+        "stylesheet",
+    ] {
+        assert!(
+            !one.contains(outside),
+            "the page refers outside itself: {outside}"
+        );
+    }
+    // The three index tables, ANOVA and the plots of the analysis and the
+    // confirmation run.
+    assert_eq!(one.matches("<svg ").count(), 2);
+    assert!(one.contains("ANOVA of index IV"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn run_tables_of_the_bench_schedules() {
     insta::assert_snapshot!(ok(&["run", "designs/f2n-f3p-bench.json"]));
 }

@@ -159,7 +159,7 @@ pub fn shift_svg(
 /// and `effects.svg`, the main effects, when the design was analysed.
 pub fn write_traces(dir: &Path, loaded: &Loaded, done: &DesignRun) -> anyhow::Result<()> {
     if let Some(a) = &done.report.analysis {
-        let svg = crate::reproduce::effects_svg(&loaded.design.title, a)?;
+        let svg = crate::reproduce::effects_svg(loaded, a)?;
         write_file(&dir.join("effects.svg"), svg.as_bytes())?;
     }
     for (plan, o) in loaded.runs.iter().zip(&done.outcomes) {

@@ -194,7 +194,7 @@ fn plots_and_files(
     let mut plots = Plots::default();
     let mut files = Vec::new();
     if let Some(a) = &r.analysis {
-        let svg = effects_svg(&loaded.design.title, a)?;
+        let svg = effects_svg(loaded, a)?;
         files.push((format!("{name}-effects.svg"), svg.clone()));
         plots.effects = Some(svg);
     }
@@ -239,19 +239,24 @@ pub fn summary(done: &[Done], dir: &Path, files: usize) -> anyhow::Result<String
     let st = Style::Terminal;
     let plain = |s: &str| s.replace('`', "");
     let word = |a: bool| if a { "agree" } else { "differ" };
+    // A schedule's steps one per line.
+    let steps = |s: &str| plain(s).replace(" → ", " →\n");
     let mut t = st.table(
-        ["Question", "Study", "This model", "", "Reference", ""]
-            .map(String::from)
-            .to_vec(),
+        [
+            "Question",
+            "Study",
+            "This model (calibrated)",
+            "Reference (uncalibrated)",
+        ]
+        .map(String::from)
+        .to_vec(),
     );
     for (m, r) in c.model.iter().zip(&c.reference) {
         t.add_row(vec![
             m.question.clone(),
             plain(&m.study),
-            plain(&m.model),
-            word(m.agree).to_string(),
-            plain(&r.model),
-            word(r.agree).to_string(),
+            format!("{}\n{}", word(m.agree), steps(&m.model)),
+            format!("{}\n{}", word(r.agree), steps(&r.model)),
         ]);
     }
     let agree = c.model.iter().filter(|x| x.agree).count();
@@ -290,14 +295,23 @@ fn put_file(
     Ok(())
 }
 
-/// The main-effects plot of an analysed design: one panel per index, K per
-/// level of every factor.
-pub fn effects_svg(title: &str, a: &AnalyzeReport) -> anyhow::Result<String> {
+/// The main-effects plot of an analysed design: one panel per index (its
+/// title gives the index's unit), K per level of every factor.
+pub fn effects_svg(loaded: &Loaded, a: &AnalyzeReport) -> anyhow::Result<String> {
+    let title = &loaded.design.title;
+    let unit = |name: &str| {
+        loaded
+            .design
+            .indices
+            .iter()
+            .find(|i| i.name == name)
+            .map_or("", |i| crate::render::html::run::unit(i.quantity))
+    };
     let panels: Vec<MainEffects> = a
         .indices
         .iter()
         .map(|ix| MainEffects {
-            index: format!("index {}", ix.name),
+            index: format!("index {}{}", ix.name, unit(&ix.name)),
             mean: ix.mean,
             factors: ix
                 .columns

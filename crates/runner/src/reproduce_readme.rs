@@ -206,6 +206,10 @@ pub fn render(done: &[Done], files: &[String]) -> anyhow::Result<String> {
 The study simulated its HMCVT in SimulationX with parameters it does not publish; this model's parameters are chosen and documented in [`docs/model.md`](../docs/model.md). \
 So its figures are not expected to equal the study's: what is compared is the conclusions, and the range analysis of the study's own published figures, which is reproduced exactly.\n"
     )?;
+    writeln!(
+        out,
+        "The same report as one page, with its plots beside the tables: [`index.html`](index.html) (self-contained; open it in a browser).\n"
+    )?;
     writeln!(out, "## Conclusions\n")?;
     writeln!(
         out,

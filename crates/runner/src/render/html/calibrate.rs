@@ -115,14 +115,16 @@ fn target(p: &mut Page, t: &TargetSummary) {
     p.table(&ix);
     for (what, c) in [("Sequence", &t.sequence), ("Best run", &t.best_run)] {
         if let Some(c) = c {
-            p.para(&format!(
-                "{what}: the study {}; before {} ({}); after {}:",
-                c.study,
-                c.before,
-                if c.agree[0] { "agrees" } else { "differs" },
-                c.after
-            ));
-            p.raw(&format!("<p>{}</p>\n", super::verdict(c.agree[1])));
+            p.para_verdict(
+                &format!(
+                    "{what}: the study {}; before {} ({}); after {}:",
+                    c.study,
+                    c.before,
+                    if c.agree[0] { "agrees" } else { "differs" },
+                    c.after
+                ),
+                c.agree[1],
+            );
         }
     }
     let mut f = Table::new(

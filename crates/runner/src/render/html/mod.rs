@@ -83,6 +83,8 @@ pub enum Cell {
     Verdict(bool),
     /// A row heading (K1, R, total).
     Stat(String),
+    /// Short texts, one per line.
+    Lines(Vec<String>),
 }
 
 impl Cell {
@@ -246,6 +248,10 @@ impl Page {
                     }
                     Cell::Verdict(a) => {
                         let _ = write!(b, "<td>{}</td>", verdict(*a));
+                    }
+                    Cell::Lines(l) => {
+                        let l: Vec<String> = l.iter().map(|x| esc(x)).collect();
+                        let _ = write!(b, "<td class=\"num\">{}</td>", l.join("<br>"));
                     }
                     Cell::Stat(s) => {
                         let _ = write!(b, "<th scope=\"row\" class=\"stat\">{}</th>", esc(s));

@@ -29,9 +29,9 @@ fn conclusions_table(c: &Conclusions) -> Table {
             "Question",
             "Study",
             "This model (calibrated)",
-            "",
+            "Verdict",
             "Reference (uncalibrated)",
-            "",
+            "Verdict",
         ]
         .map(String::from)
         .to_vec(),
@@ -55,7 +55,7 @@ fn conclusions_table(c: &Conclusions) -> Table {
 fn own_table(own: &[Conclusion]) -> Table {
     let mut t = Table::new(
         "The study's conclusions recomputed from its own published figures (weights 1, 2, 3, 3)",
-        ["Question", "Study", "Recomputed", ""]
+        ["Question", "Study", "Recomputed", "Verdict"]
             .map(String::from)
             .to_vec(),
     );
@@ -74,7 +74,11 @@ fn standings_table(caption: &str, rows: &[(String, Standing)]) -> Table {
     let mut t = Table::new(caption, HEADER.map(String::from).to_vec());
     for (name, st) in rows {
         let mut row = vec![Cell::text(plain(name))];
-        row.extend(row_cells(st).into_iter().map(Cell::Text));
+        row.extend(
+            row_cells(st)
+                .into_iter()
+                .map(|c| Cell::Lines(c.split(", ").map(String::from).collect())),
+        );
         t.rows.push(row);
     }
     t
