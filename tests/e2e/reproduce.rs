@@ -227,7 +227,7 @@ fn every_report_validates_against_its_schema_and_the_schemas_are_current() {
     let _ = std::fs::remove_dir_all(&dir);
     // `hmcvt schema` alone gives all of them.
     let all: Value = serde_json::from_str(&ok(&["schema"])).unwrap();
-    assert_eq!(all.as_object().unwrap().len(), 9);
+    assert_eq!(all.as_object().unwrap().len(), 11);
     for entry in std::fs::read_dir(root().join("designs/sweeps")).unwrap() {
         let p = entry.unwrap().path();
         let text = std::fs::read_to_string(&p).unwrap();
