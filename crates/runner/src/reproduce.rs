@@ -227,9 +227,19 @@ fn plots_and_files(
     Ok((plots, files))
 }
 
-/// The plots of a design run for its HTML page (`hmcvt run --html`).
+/// The plots of a design run for its HTML page (`hmcvt run --html`), whose
+/// captions name no file (none is written beside it).
 pub fn plots(loaded: &Loaded, run: &DesignRun) -> anyhow::Result<Plots> {
-    Ok(plots_and_files(loaded, run)?.0)
+    let (mut plots, files) = plots_and_files(loaded, run)?;
+    let unname = |p: &mut Plot| {
+        if let Some((_, rest)) = p.caption.split_once(".svg: ") {
+            p.caption = format!("{}{}", rest[..1].to_uppercase(), &rest[1..]);
+        }
+    };
+    plots.confirmation.iter_mut().for_each(unname);
+    plots.runs.iter_mut().for_each(unname);
+    drop(files);
+    Ok(plots)
 }
 
 /// The terminal summary of `hmcvt reproduce`: the conclusions and where

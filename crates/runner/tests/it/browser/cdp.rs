@@ -265,6 +265,18 @@ impl Browser {
             .unwrap()
     }
 
+    /// The page printed to PDF (A4, the print style sheet).
+    pub fn pdf(&mut self) -> Vec<u8> {
+        let r = self.call(
+            "Page.printToPDF",
+            json!({"paperWidth": 8.27, "paperHeight": 11.69, "printBackground": false}),
+        );
+        use base64::Engine as _;
+        base64::engine::general_purpose::STANDARD
+            .decode(r["data"].as_str().unwrap())
+            .unwrap()
+    }
+
     /// `prefers-color-scheme` as `scheme` (`light` or `dark`).
     pub fn color_scheme(&mut self, scheme: &str) {
         self.call(

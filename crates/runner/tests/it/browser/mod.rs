@@ -234,6 +234,27 @@ fn check_page(b: &mut Browser, name: &str, page: &Path, figures: usize, expect: 
             k += 1;
         }
     }
+    // It prints: a PDF of more pages than one for a page taller than one.
+    let pdf = b.pdf();
+    assert!(pdf.starts_with(b"%PDF"), "{name}: no PDF");
+    // The page count: the largest `/Count N` of the page tree.
+    let pages = pdf
+        .windows(7)
+        .enumerate()
+        .filter(|(_, w)| *w == b"/Count ")
+        .filter_map(|(i, _)| {
+            let digits: Vec<u8> = pdf[i + 7..]
+                .iter()
+                .take_while(|c| c.is_ascii_digit())
+                .copied()
+                .collect();
+            String::from_utf8(digits).ok()?.parse::<usize>().ok()
+        })
+        .max()
+        .unwrap_or(0);
+    let tall = v["height"].as_f64().unwrap() > 2.0 * HEIGHT as f64;
+    assert!(!tall || pages > 2, "{name}: printed on {pages} pages");
+    std::fs::write(dir.join(format!("{name}.pdf")), &pdf).unwrap();
     b.color_scheme("dark");
     let dark = b.screenshot(None);
     let dark_lum = check_screenshot(name, &dark, true);
@@ -246,6 +267,20 @@ fn the_html_reports_load_and_draw_in_chromium() {
     let tmp = TempDir::new("browser");
     let t = |p: &str| tmp.0.join(p).display().to_string();
     let mut b = Browser::start(WIDTH, HEIGHT);
+
+    // The checks see what they look for: a page with a console error, a
+    // missing image and a request beyond itself.
+    let bad = tmp.0.join("bad.html");
+    std::fs::write(
+        &bad,
+        "<!DOCTYPE html><title>bad</title><img src=\"missing.png\" alt=\"\"><script>console.error('broken')</script>",
+    )
+    .unwrap();
+    b.open(&bad);
+    let errors = b.errors().join("\n");
+    assert!(errors.contains("console error"), "{errors}");
+    assert!(errors.contains("failed request"), "{errors}");
+    assert!(b.requests().iter().any(|u| u.ends_with("/missing.png")));
 
     hmcvt(&["reproduce", "--out-dir", &t("reports"), "--jobs", "2"]);
     let svgs = std::fs::read_dir(tmp.0.join("reports"))
