@@ -180,6 +180,18 @@ fn run_continuous(
         let svg = continuous_table::svg(&loaded.design.title, o)?;
         output::write_file(&dir.join("continuous.svg"), svg.as_bytes())?;
     }
+    if let Some(path) = &args.html {
+        let plot = match &done.outcome {
+            Ok(o) => Some(render::html::run::Plot {
+                caption: "The whole continuous run against time (s): shaft speeds (r/min), output torque (N·m) and the displacement ratio e (–); the vertical lines mark the range changes.".into(),
+                alt: format!("Time plot of the continuous run {}", loaded.design.title),
+                svg: continuous_table::svg(&loaded.design.title, o)?,
+            }),
+            Err(_) => None,
+        };
+        let html = render::html::continuous::page(&done.report, plot.as_ref());
+        output::write_file(path, html.as_bytes())?;
+    }
     let text = match args.format {
         cli::RunFormat::Json => serde_json::to_string_pretty(&done.report)? + "\n",
         cli::RunFormat::Table => continuous_table::render(&done.report, table::Style::Terminal),

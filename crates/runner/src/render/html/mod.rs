@@ -21,6 +21,7 @@
 
 mod analysis;
 pub mod calibrate;
+pub mod continuous;
 pub mod reproduce;
 pub mod run;
 pub mod sweep;

@@ -1,9 +1,8 @@
 //! `reports/index.html`: the conclusions first, then every design.
 
-use super::run::{Plot, Plots};
-use super::{Cell, Page, Table, num, opt};
+use super::run::Plots;
+use super::{Cell, Page, Table};
 use crate::calibrate::standing::{HEADER, Standing, row_cells};
-use crate::continuous_design::ContinuousReport;
 use crate::reproduce::Done;
 use crate::reproduce_readme::{Conclusion, Conclusions, Standings};
 
@@ -84,86 +83,6 @@ fn standings_table(caption: &str, rows: &[(String, Standing)]) -> Table {
     t
 }
 
-fn continuous(p: &mut Page, r: &ContinuousReport, plot: Option<&Plot>) {
-    let d = &r.design;
-    let c = &d.condition;
-    let mut t = Table::new(
-        "Operating condition",
-        [
-            "Ranges",
-            "Stage (s)",
-            "Engine (r/min)",
-            "Load (N·m)",
-            "Main pressure (bar)",
-            "Valve flow (L/min)",
-        ]
-        .map(String::from)
-        .to_vec(),
-    );
-    t.rows.push(vec![
-        Cell::text(d.continuous.ranges.join(" → ")),
-        Cell::num(d.continuous.stage_s.to_string()),
-        Cell::num(c.engine_speed_rpm.to_string()),
-        Cell::num(c.load_torque_nm.to_string()),
-        Cell::num(c.main_pressure_bar.to_string()),
-        Cell::num(c.speed_valve_flow_l_min.to_string()),
-    ]);
-    p.table(&t);
-    if let Some(e) = &r.error {
-        p.para_class("warn", &format!("The run failed: {e}"));
-        return;
-    }
-    let mut t = Table::new(
-        format!(
-            "Range changes, each judged over the {} s hold after it",
-            d.continuous.hold_s
-        ),
-        [
-            "Shift",
-            "At (s)",
-            "e (–)",
-            "Stable speed (r/min)",
-            "I δ (%)",
-            "II γ (–)",
-            "III (m/s³)",
-            "IV (m/s³)",
-            "Shift time (s)",
-            "Min speed (r/min)",
-            "Max torque (N·m)",
-        ]
-        .map(String::from)
-        .to_vec(),
-    );
-    for s in &r.range_changes {
-        let f = &s.figures;
-        t.rows.push(vec![
-            Cell::text(&s.shift),
-            Cell::num(num(s.at_s, 2)),
-            Cell::num(num(f.e, 4)),
-            Cell::num(num(f.stable_output_speed_rpm, 1)),
-            Cell::num(num(f.speed_drop_percent, 2)),
-            Cell::num(num(f.load_coefficient, 3)),
-            Cell::num(num(f.hm_shaft_impact_m_s3, 2)),
-            Cell::num(num(f.output_impact_m_s3, 2)),
-            Cell::num(opt(f.shift_time_s, 3)),
-            Cell::num(num(f.min_output_speed_rpm, 1)),
-            Cell::num(num(f.max_output_torque_nm, 1)),
-        ]);
-    }
-    p.table(&t);
-    if let Some(plot) = plot {
-        p.figure(&plot.svg, &plot.caption, &plot.alt);
-    }
-    if let Some(pb) = &d.published {
-        p.list(
-            &pb.notes
-                .iter()
-                .map(|n| format!("The study ({}): {n}", pb.source))
-                .collect::<Vec<_>>(),
-        );
-    }
-}
-
 /// The page. `plots[k]` are the plots of `done[k]`; `continuous[k]` the
 /// plot of a continuous run.
 pub fn page(done: &[Done], plots: &[Plots], c: &Conclusions, st: &Standings) -> String {
@@ -213,7 +132,7 @@ pub fn page(done: &[Done], plots: &[Plots], c: &Conclusions, st: &Standings) -> 
             }
             Done::Continuous(loaded, c) => {
                 p.section(&loaded.design.title);
-                continuous(&mut p, &c.report, plots.runs.first());
+                super::continuous::render(&mut p, &c.report, plots.runs.first());
             }
         }
     }

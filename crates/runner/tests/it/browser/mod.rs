@@ -331,6 +331,22 @@ fn the_html_reports_load_and_draw_in_chromium() {
         &["Runs", "Beside the study"],
     );
 
+    hmcvt(&[
+        "run",
+        "designs/continuous-fig11.json",
+        "--html",
+        &t("continuous.html"),
+        "--out",
+        &t("continuous.txt"),
+    ]);
+    check_page(
+        &mut b,
+        "continuous",
+        &tmp.0.join("continuous.html"),
+        1,
+        &["Range changes"],
+    );
+
     hmcvt(&["sweep", "designs/sweeps/small.json", "--out", &t("sweep")]);
     check_page(
         &mut b,
