@@ -661,12 +661,12 @@ fn types_missing_and_unknown_keys() {
         case(
             L9,
             Edit::Text("\"goal\": \"smaller\"", "\"goal\": \"least\""),
-            "indices[0].goal: unknown variant `least`, expected one of `smaller`, `larger`, `nominal` (line 66, column 21)",
+            "indices[1].goal: unknown variant `least`, expected one of `smaller`, `larger`, `nominal` (line 74, column 21)",
         ),
         case(
             L9,
             Edit::Text("\"load_coefficient\"", "\"load\""),
-            "indices[1].quantity: unknown variant `load`, expected one of `speed_drop_percent`, `load_coefficient`, `hm_shaft_impact`, `output_impact`, `shift_time_s`, `min_output_speed_rpm`, `max_output_torque_nm`, `friction_work_j` (line 71, column 24)",
+            "indices[1].quantity: unknown variant `load`, expected one of `speed_drop_percent`, `load_coefficient`, `hm_shaft_impact`, `output_impact`, `shift_time_s`, `min_output_speed_rpm`, `max_output_torque_nm`, `friction_work_j` (line 73, column 24)",
         ),
         case(
             L9,
@@ -679,7 +679,7 @@ fn types_missing_and_unknown_keys() {
                 "  \"title\": \"F2(N) → F3(P): clutch groups 1–3 in an L9 (Tables 3–6)\",\n",
                 "",
             ),
-            "missing field `title` (line 99, column 1)",
+            "missing field `title` (line 101, column 1)",
         ),
         case(
             L9,
@@ -699,7 +699,7 @@ fn types_missing_and_unknown_keys() {
         case(
             L9,
             Edit::Text("\"sequence\"", "\"sequences\""),
-            "published.sequences: unknown field `sequences`, expected one of `source`, `responses_file`, `analysis_file`, `run_figures`, `sequence`, `best_run`, `notes`, `inconsistencies` (line 92, column 15)",
+            "published.sequences: unknown field `sequences`, expected one of `source`, `responses_file`, `analysis_file`, `run_figures`, `sequence`, `best_run`, `notes`, `inconsistencies` (line 94, column 15)",
         ),
         case(
             L9,
@@ -724,7 +724,7 @@ fn types_missing_and_unknown_keys() {
     );
     assert_eq!(
         error(parse(&format!("{}\n{{}}", shipped(L9)), L9)),
-        format!("{L9}: trailing characters (line 102, column 1)")
+        format!("{L9}: trailing characters (line 104, column 1)")
     );
     // Trailing white space is fine.
     parse(&format!("{}\n\n  ", shipped(L9)), L9).unwrap();
@@ -814,7 +814,7 @@ fn numbers() {
         case(
             L9,
             Edit::Text("\"weight\": 2.0", "\"weight\": -1e999"),
-            "indices[1].weight: number out of range (line 73, column 22)",
+            "indices[1].weight: number out of range (line 75, column 22)",
         ),
         case(
             T7,
@@ -990,7 +990,7 @@ fn names_and_labels() {
         case(
             L9,
             json(|v| v["shiftx\r"] = json!(1)),
-            "shiftx\\r: unknown field `shiftx\\r`, expected one of `name`, `title`, `description`, `shift`, `condition`, `transmission`, `experiment`, `factors`, `blank_columns`, `fixed`, `indices`, `horizon_after_last_command_s`, `solver`, `published` (line 99, column 12)",
+            "shiftx\\r: unknown field `shiftx\\r`, expected one of `name`, `title`, `description`, `shift`, `condition`, `transmission`, `experiment`, `factors`, `blank_columns`, `fixed`, `indices`, `horizon_after_last_command_s`, `solver`, `published` (line 101, column 12)",
         ),
     ]);
 }
@@ -1053,14 +1053,14 @@ fn published_figures() {
         case(
             T7,
             json(|v| v["published"]["run_figures"][1]["output_impact"] = json!("8.48")),
-            "published.run_figures[1].output_impact: invalid type: string \"8.48\", expected f64 (line 121, column 31)",
+            "published.run_figures[1].output_impact: invalid type: string \"8.48\", expected f64 (line 123, column 31)",
         ),
         case(
             L9,
             json(|v| {
                 v["published"]["source"].take();
             }),
-            "published.source: invalid type: null, expected a string (line 93, column 18)",
+            "published.source: invalid type: null, expected a string (line 95, column 18)",
         ),
         case(
             L9,
