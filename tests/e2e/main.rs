@@ -9,6 +9,7 @@ mod calibrate;
 mod design;
 mod docs;
 mod errors;
+mod hostile;
 mod indices;
 mod reproduce;
 mod run;

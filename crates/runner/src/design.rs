@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use hmcvt_doe::{Column, OrthogonalArray};
-use hmcvt_sim::Transmission;
+use hmcvt_sim::{Transmission, domain};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -101,12 +101,20 @@ pub struct ShiftSpec {
 #[serde(deny_unknown_fields)]
 pub struct Condition {
     /// Engine governor set speed, r/min.
+    #[schemars(range(min = domain::SET_SPEED.min, max = domain::SET_SPEED.max))]
     pub engine_speed_rpm: f64,
-    /// Load torque at the output shaft, N·m.
+    /// Load torque at the output shaft, N·m (at least 1: the load
+    /// coefficient γ divides by it).
+    #[schemars(range(
+        min = domain::LOAD_TORQUE_FOR_INDICES.min,
+        max = domain::LOAD_TORQUE_FOR_INDICES.max
+    ))]
     pub load_torque_nm: f64,
     /// Main circuit pressure (the clutches' maximum pressure), bar.
+    #[schemars(range(min = domain::MAIN_PRESSURE.min, max = domain::MAIN_PRESSURE.max))]
     pub main_pressure_bar: f64,
     /// Speed-valve flow that fills the clutches, L/min.
+    #[schemars(range(min = domain::VALVE_FLOW.min, max = domain::VALVE_FLOW.max))]
     pub speed_valve_flow_l_min: f64,
 }
 
@@ -352,8 +360,7 @@ pub fn load_any(path: &Path) -> anyhow::Result<AnyDesign> {
 
 fn read_design(path: &Path) -> anyhow::Result<(String, String)> {
     let origin = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| input(format!("{origin}: cannot read: {e}")))?;
+    let text = crate::input_file::read_text(path, &origin)?;
     Ok((origin, text))
 }
 
@@ -366,7 +373,7 @@ fn reader(
     let origin = origin.to_string();
     move |place, rel| {
         let p = base.join(rel);
-        std::fs::read_to_string(&p)
+        crate::input_file::read_limited(&p, crate::input_file::MAX_INPUT_BYTES)
             .map(|t| (p.display().to_string(), t))
             .map_err(|e| {
                 input(format!(
@@ -405,23 +412,9 @@ fn parse_inner(
     if let Some(p) = loaded.design.published.clone() {
         if let Some(f) = &p.responses_file {
             let (name, t) = read("published.responses_file", f)?;
-            let r = crate::responses::parse_csv(&t, &name)?;
-            if r.runs() != loaded.runs.len() {
-                return Err(input(format!(
-                    "{origin}: published.responses_file: {name} has {} data rows, but the design has {} runs",
-                    r.runs(),
-                    loaded.runs.len()
-                )));
-            }
-            if let Some(n) = r
-                .names
-                .iter()
-                .find(|n| !loaded.design.indices.iter().any(|i| &i.name == *n))
-            {
-                return Err(input(format!(
-                    "{origin}: published.responses_file: index \"{n}\" of {name} is not an index of the design"
-                )));
-            }
+            let r = loaded
+                .responses(&t, &name)?
+                .map_err(|e| input(format!("{origin}: published.responses_file: {e}")))?;
             loaded.published_responses = Some(r);
         }
         if let Some(f) = &p.analysis_file {
@@ -435,7 +428,7 @@ fn parse_inner(
             {
                 return Err(input(format!(
                     "{origin}: published.analysis_file: indices[{i}].name \"{}\" of {name} is not an index of the design",
-                    ix.name
+                    crate::json_input::cell(&ix.name)
                 )));
             }
             loaded.published_analysis = Some(a);
@@ -750,6 +743,12 @@ fn check_positive(design: &Design, origin: &str) -> anyhow::Result<()> {
             )));
         }
     }
+    hmcvt_sim::domain::check_condition_for_indices(&(*c).into()).map_err(|e| {
+        input(format!(
+            "{origin}: condition.{}",
+            crate::error::sim_place(&e)
+        ))
+    })?;
     let time = |place: String, t: f64| {
         if t.is_finite() && (0.0..=1e4).contains(&t) {
             Ok(())
@@ -871,6 +870,32 @@ fn plan(design: &Design, transmission: &Transmission, run: usize, levels: Vec<us
 }
 
 impl Loaded {
+    /// Parses a response CSV (`name`, text `t`) for this design: one row per
+    /// run, every column an index of the design. A CSV error is the input
+    /// error of [`crate::responses::parse_csv`]; a mismatch with the design
+    /// is the inner `Err`, a message without the place (the caller names it).
+    pub fn responses(&self, t: &str, name: &str) -> anyhow::Result<Result<Responses, String>> {
+        let r = crate::responses::parse_csv(t, name)?;
+        if r.runs() != self.runs.len() {
+            return Ok(Err(format!(
+                "{name} has {} data rows, but the design has {} runs",
+                r.runs(),
+                self.runs.len()
+            )));
+        }
+        if let Some(n) = r
+            .names
+            .iter()
+            .find(|n| !self.design.indices.iter().any(|i| &i.name == *n))
+        {
+            return Ok(Err(format!(
+                "index \"{}\" of {name} is not an index of the design",
+                crate::json_input::cell(n)
+            )));
+        }
+        Ok(Ok(r))
+    }
+
     /// The plan of an extra run (a confirmation run) at 1-based factor levels.
     pub fn plan_at(&self, run: usize, levels: &[usize]) -> anyhow::Result<RunPlan> {
         if levels.len() != self.design.factors.len() {

@@ -10,6 +10,7 @@
 use std::path::Path;
 
 use crate::error::input;
+use crate::json_input::cell as cell_text;
 
 /// Which CSV column holds which signal.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -99,10 +100,23 @@ fn csv_reason(e: &csv::Error) -> String {
 /// Reads a trace file.
 pub fn read(path: &Path, columns: &Columns) -> anyhow::Result<MeasuredTrace> {
     let origin = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| input(format!("{origin}: cannot read: {e}")))?;
+    let text = crate::input_file::read_limited(path, crate::input_file::MAX_TRACE_BYTES)
+        .map_err(|e| input(format!("{origin}: cannot read: {e}")))?;
     parse(&text, &origin, columns)
 }
+
+/// The first header names, each as a message quotes a cell.
+fn listed(header: &[String]) -> String {
+    const SHOWN: usize = 12;
+    let mut s: Vec<String> = header.iter().take(SHOWN).map(|h| cell_text(h)).collect();
+    if header.len() > SHOWN {
+        s.push(format!("… ({} in all)", header.len()));
+    }
+    s.join(", ")
+}
+
+/// The largest magnitude of a trace cell.
+pub const MAX_CELL: f64 = 1e6;
 
 /// Parses trace text; `origin` names it in errors.
 pub fn parse(text: &str, origin: &str, columns: &Columns) -> anyhow::Result<MeasuredTrace> {
@@ -124,7 +138,7 @@ pub fn parse(text: &str, origin: &str, columns: &Columns) -> anyhow::Result<Meas
             input(format!(
                 "{origin}: row 1: no column {name:?} (the {what}; name it with --columns {}=COLUMN); columns: {}",
                 what.replace(' ', "_"),
-                header.join(", ")
+                listed(&header)
             ))
         })
     };
@@ -165,15 +179,25 @@ pub fn parse(text: &str, origin: &str, columns: &Columns) -> anyhow::Result<Meas
             let name = &header[i];
             let v: f64 = s.parse().map_err(|_| {
                 input(format!(
-                    "{origin}: row {row}, column {name:?}: {s:?} is not a number"
+                    "{origin}: row {row}, column \"{}\": \"{}\" is not a number",
+                    cell_text(name),
+                    cell_text(s)
                 ))
             })?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
+            if !v.is_finite() {
                 Err(input(format!(
-                    "{origin}: row {row}, column {name:?}: {s:?} is not a finite number"
+                    "{origin}: row {row}, column \"{}\": \"{}\" is not a finite number",
+                    cell_text(name),
+                    cell_text(s)
                 )))
+            } else if v.abs() > MAX_CELL {
+                Err(input(format!(
+                    "{origin}: row {row}, column \"{}\": {} is beyond ±{MAX_CELL:e}, no measured time, speed (r/min), torque (N·m) or slip (rad/s) of a drivetrain",
+                    cell_text(name),
+                    cell_text(s)
+                )))
+            } else {
+                Ok(v)
             }
         };
         let t = cell(signals[0])?;
@@ -181,8 +205,8 @@ pub fn parse(text: &str, origin: &str, columns: &Columns) -> anyhow::Result<Meas
             && t <= prev
         {
             return Err(input(format!(
-                "{origin}: row {row}, column {:?}: time {t} does not increase (previous row: {prev})",
-                header[signals[0]]
+                "{origin}: row {row}, column \"{}\": time {t} does not increase (previous row: {prev})",
+                cell_text(&header[signals[0]])
             )));
         }
         tr.t_s.push(t);

@@ -15,16 +15,41 @@ pub const TRACE_RATE_HZ: f64 = 1000.0;
 /// Writes `bytes` to `path` through a temporary file and a rename, so a
 /// reader never sees half a file.
 pub fn write_file(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| input(format!("{}: cannot create: {e}", dir.display())))?;
-    }
-    let tmp = path.with_extension("tmp~");
-    std::fs::write(&tmp, bytes)
-        .map_err(|e| input(format!("{}: cannot write: {e}", tmp.display())))?;
-    std::fs::rename(&tmp, path)
+    use std::io::Write;
+    let mut tmp = temp_file_for(path)?;
+    tmp.write_all(bytes)
+        .and_then(|()| tmp.flush())
         .map_err(|e| input(format!("{}: cannot write: {e}", path.display())))?;
+    tmp.persist(path)
+        .map_err(|e| input(format!("{}: cannot write: {}", path.display(), e.error)))?;
     Ok(())
+}
+
+/// A new temporary file beside `path` (its directory is created): a fresh
+/// random name opened with `O_EXCL`, so it never follows a planted symlink
+/// or clobbers a file, removed if it is not persisted.
+pub fn temp_file_for(path: &Path) -> anyhow::Result<tempfile::NamedTempFile> {
+    let dir = match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(dir) => {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| input(format!("{}: cannot create: {e}", dir.display())))?;
+            dir
+        }
+        None => Path::new("."),
+    };
+    let stem = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut b = tempfile::Builder::new();
+    let prefix = format!(".{stem}.");
+    b.prefix(&prefix).suffix(".tmp");
+    // Reports are shared files: rw-r--r-- less the umask, as `File::create`
+    // gives, not the 0600 of a temporary file.
+    #[cfg(unix)]
+    b.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o644));
+    b.tempfile_in(dir)
+        .map_err(|e| input(format!("{}: cannot write: {e}", dir.display())))
 }
 
 /// A trace as CSV: time, the three measured shaft speeds, output torque,
@@ -76,10 +101,15 @@ pub fn trace_csv(trace: &Trace) -> String {
 /// Shaft speeds, output torque, output impact and the commanded clutches'
 /// pressures against time, with the clutch commands as markers: the study's
 /// Figures 12, 15 and 16.
+///
+/// The impact panel is index IV's curve: the output shaft's jerk over the
+/// span the indices used (`impact_span_s`, the transmission's measuring
+/// definition), as vehicle jerk in m/s³, so it peaks at index IV.
 pub fn shift_svg(
     title: &str,
     outcome: &Outcome,
     commands: &[(String, f64)],
+    impact_span_s: f64,
 ) -> anyhow::Result<Option<String>> {
     let Some(trace) = &outcome.trace else {
         return Ok(None);
@@ -87,12 +117,18 @@ pub fn shift_svg(
     let pts = |f: &dyn Fn(&hmcvt_sim::TraceRow) -> f64| -> Vec<(f64, f64)> {
         trace.rows.iter().map(|r| (r.t_s, f(r))).collect()
     };
+    // rad/s³ → m/s³ as index IV converts it (wheel radius / axle ratio).
+    let ix = &outcome.indices;
+    let to_m = if ix.output_impact_rad_s3 > 0.0 {
+        ix.output_impact_m_s3 / ix.output_impact_rad_s3
+    } else {
+        1.0
+    };
     let impact: Vec<(f64, f64)> = trace
         .rows
         .iter()
-        // The same span as index IV, so the curve peaks at the index.
-        .zip(trace.output_impact(hmcvt_sim::SimOptions::default().impact_span_s))
-        .filter_map(|(r, j)| j.map(|j| (r.t_s, j)))
+        .zip(trace.output_impact(impact_span_s))
+        .filter_map(|(r, j)| j.map(|j| (r.t_s, j * to_m)))
         .collect();
     let panels = vec![
         Panel {
@@ -180,7 +216,8 @@ pub fn write_traces(dir: &Path, loaded: &Loaded, done: &DesignRun) -> anyhow::Re
             write_file(&dir.join(format!("{stem}.csv")), trace_csv(t).as_bytes())?;
         }
         let title = format!("{} — run {}", loaded.design.name, plan.run);
-        if let Some(svg) = shift_svg(&title, o, &plan.commands)? {
+        let span = hmcvt_sim::SimOptions::for_transmission(&loaded.transmission).impact_span_s;
+        if let Some(svg) = shift_svg(&title, o, &plan.commands, span)? {
             write_file(&dir.join(format!("{stem}.svg")), svg.as_bytes())?;
         }
     }

@@ -191,6 +191,7 @@ fn plots_and_files(
 ) -> anyhow::Result<(Plots, Vec<(String, String)>)> {
     let name = &loaded.design.name;
     let r = &run.report;
+    let span = hmcvt_sim::SimOptions::for_transmission(&loaded.transmission).impact_span_s;
     let mut plots = Plots::default();
     let mut files = Vec::new();
     if let Some(a) = &r.analysis {
@@ -201,7 +202,7 @@ fn plots_and_files(
     if let (Some(c), Some(Ok(o))) = (&r.confirmation, &run.confirmation) {
         let commands = c.schedule();
         let title = format!("{name}: confirmation run {}", c.levels);
-        if let Some(svg) = output::shift_svg(&title, o, &commands)? {
+        if let Some(svg) = output::shift_svg(&title, o, &commands, span)? {
             let file = format!("{name}-confirmation.svg");
             files.push((file.clone(), svg.clone()));
             plots.confirmation = Some(shift_plot(
@@ -215,7 +216,7 @@ fn plots_and_files(
         for (plan, o) in loaded.runs.iter().zip(&run.outcomes) {
             let Ok(o) = o else { continue };
             let title = format!("{name}: run {}", plan.run);
-            if let Some(svg) = output::shift_svg(&title, o, &plan.commands)? {
+            if let Some(svg) = output::shift_svg(&title, o, &plan.commands, span)? {
                 let file = format!("{name}-run-{:02}.svg", plan.run);
                 files.push((file.clone(), svg.clone()));
                 plots

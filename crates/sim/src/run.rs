@@ -735,6 +735,11 @@ pub(crate) fn run<S: Solver>(
                 });
             }
         }
+        // The work budget, without a clock (see `crate::options::Budget`).
+        let steps = stats.steps + stats.rejected;
+        if let Some(what) = opt.solver.budget.exceeded(steps, stats.events, t - sc.t0) {
+            return Err(SimError::Budget { t_s: t, what });
+        }
         if let Some(i) = y[..n].iter().position(|w| w.abs() > W_LIMIT) {
             return Err(SimError::Diverged {
                 t_s: t,

@@ -5,6 +5,7 @@
 mod browser;
 mod continuous;
 mod design;
+mod fuzz;
 mod plot;
 mod published;
 mod responses;

@@ -5,6 +5,7 @@ mod compliance;
 mod conditions;
 mod continuous;
 mod convergence;
+mod domain;
 mod energy;
 mod errors;
 mod hm_impact;
