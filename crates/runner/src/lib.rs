@@ -27,6 +27,7 @@ pub mod json_input;
 pub mod output;
 pub mod plot;
 pub mod published;
+pub mod render;
 pub mod report;
 pub mod reproduce;
 pub mod reproduce_readme;
@@ -126,7 +127,8 @@ fn run_command(args: &cli::RunArgs) -> anyhow::Result<String> {
     };
     let cfg = run::RunConfig {
         jobs: args.jobs,
-        trace_rate_hz: args.trace.as_ref().map(|_| output::TRACE_RATE_HZ),
+        trace_rate_hz: (args.trace.is_some() || args.html.is_some())
+            .then_some(output::TRACE_RATE_HZ),
         missing: match args.missing {
             cli::MissingArg::Skip => run::Missing::Skip,
             cli::MissingArg::Mean => run::Missing::Mean,
@@ -135,6 +137,11 @@ fn run_command(args: &cli::RunArgs) -> anyhow::Result<String> {
     let done = run::run_design(&loaded, &cfg)?;
     if let Some(dir) = &args.trace {
         output::write_traces(dir, &loaded, &done)?;
+    }
+    if let Some(path) = &args.html {
+        let plots = reproduce::plots(&loaded, &done)?;
+        let html = render::html::run::page(&done.report, &plots);
+        output::write_file(path, html.as_bytes())?;
     }
     let text = match args.format {
         cli::RunFormat::Json => serde_json::to_string_pretty(&done.report)? + "\n",
@@ -145,12 +152,19 @@ fn run_command(args: &cli::RunArgs) -> anyhow::Result<String> {
 }
 
 fn reproduce_command(args: &cli::ReproduceArgs) -> anyhow::Result<String> {
-    let done = reproduce::run_all(args.jobs, &|path| eprintln!("running {path}"))?;
+    let verbose = args.verbose;
+    let done = reproduce::run_all(args.jobs, &|path| {
+        if verbose {
+            eprintln!("running {path}");
+        }
+    })?;
     let files = reproduce::write_all(&args.out_dir, &done)?;
-    for f in &files {
-        eprintln!("wrote {}", args.out_dir.join(f).display());
+    if verbose {
+        for f in &files {
+            eprintln!("wrote {}", args.out_dir.join(f).display());
+        }
     }
-    Ok(String::new())
+    reproduce::summary(&done, &args.out_dir, files.len())
 }
 
 fn run_continuous(
@@ -166,6 +180,18 @@ fn run_continuous(
         }
         let svg = continuous_table::svg(&loaded.design.title, o)?;
         output::write_file(&dir.join("continuous.svg"), svg.as_bytes())?;
+    }
+    if let Some(path) = &args.html {
+        let plot = match &done.outcome {
+            Ok(o) => Some(render::html::run::Plot {
+                caption: "The whole continuous run against time (s): shaft speeds (r/min), output torque (N·m) and the displacement ratio e (–); the vertical lines mark the range changes.".into(),
+                alt: format!("Time plot of the continuous run {}", loaded.design.title),
+                svg: continuous_table::svg(&loaded.design.title, o)?,
+            }),
+            Err(_) => None,
+        };
+        let html = render::html::continuous::page(&done.report, plot.as_ref());
+        output::write_file(path, html.as_bytes())?;
     }
     let text = match args.format {
         cli::RunFormat::Json => serde_json::to_string_pretty(&done.report)? + "\n",
