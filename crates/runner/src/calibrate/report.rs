@@ -378,6 +378,33 @@ fn yes(b: bool) -> &'static str {
     if b { "yes" } else { "no" }
 }
 
+/// What was calibrated and how far the loss fell, as one sentence; `quote`
+/// marks file and transmission names (Markdown code, or nothing).
+pub fn result_sentence(r: &CalibrationReport, quote: &dyn Fn(&str) -> String) -> String {
+    format!(
+        "Calibration file {} (hash {}), base transmission {}. Loss {:.4} → {:.4} after {} evaluations ({} replayed from a checkpoint, {} with failed runs); stopped by the {}.",
+        quote(&r.calibration_file),
+        r.calibration_hash,
+        quote(&r.base_transmission),
+        r.loss.before,
+        r.loss.after,
+        r.loss.evaluations,
+        r.loss.replayed,
+        r.loss.failed_evaluations,
+        r.loss.stopped
+    )
+}
+
+/// The held-out designs' loss before and after, when there are any.
+pub fn held_out_sentence(r: &CalibrationReport) -> Option<String> {
+    match (r.loss.validation_before, r.loss.validation_after) {
+        (Some(b), Some(a)) => Some(format!(
+            "Held-out designs (never fitted): loss {b:.4} before → {a:.4} after."
+        )),
+        _ => None,
+    }
+}
+
 /// The report as Markdown.
 pub fn markdown(r: &CalibrationReport) -> String {
     let mut s = String::new();
@@ -385,24 +412,9 @@ pub fn markdown(r: &CalibrationReport) -> String {
     if !r.description.is_empty() {
         let _ = writeln!(s, "{}\n", r.description);
     }
-    let _ = writeln!(
-        s,
-        "Calibration file `{}` (hash {}), base transmission `{}`. Loss {:.4} → **{:.4}** after {} evaluations ({} replayed from a checkpoint, {} with failed runs); stopped by the {}.\n",
-        r.calibration_file,
-        r.calibration_hash,
-        r.base_transmission,
-        r.loss.before,
-        r.loss.after,
-        r.loss.evaluations,
-        r.loss.replayed,
-        r.loss.failed_evaluations,
-        r.loss.stopped
-    );
-    if let (Some(b), Some(a)) = (r.loss.validation_before, r.loss.validation_after) {
-        let _ = writeln!(
-            s,
-            "Held-out designs (never fitted): loss {b:.4} before → {a:.4} after.\n"
-        );
+    let _ = writeln!(s, "{}\n", result_sentence(r, &|x| format!("`{x}`")));
+    if let Some(h) = held_out_sentence(r) {
+        let _ = writeln!(s, "{h}\n");
     }
     let w = &r.loss.weights;
     let _ = writeln!(

@@ -156,22 +156,11 @@ fn yes(b: bool) -> &'static str {
 pub fn page(r: &CalibrationReport, loss_svg: &str) -> String {
     let mut p = Page::new();
     p.section("Result");
-    p.para(&format!(
-        "Calibration file {} (hash {}), base transmission {}. Loss {:.4} → {:.4} after {} evaluations ({} replayed from a checkpoint, {} with failed runs); stopped by the {}.",
-        r.calibration_file,
-        r.calibration_hash,
-        r.base_transmission,
-        r.loss.before,
-        r.loss.after,
-        r.loss.evaluations,
-        r.loss.replayed,
-        r.loss.failed_evaluations,
-        r.loss.stopped
-    ));
-    if let (Some(b), Some(a)) = (r.loss.validation_before, r.loss.validation_after) {
-        p.para(&format!(
-            "Held-out designs (never fitted): loss {b:.4} before → {a:.4} after."
-        ));
+    p.para(&crate::calibrate::report::result_sentence(r, &|x| {
+        x.to_string()
+    }));
+    if let Some(h) = crate::calibrate::report::held_out_sentence(r) {
+        p.para(&h);
     }
     let w = &r.loss.weights;
     p.para_class(
