@@ -99,6 +99,24 @@ pub struct ParameterRow {
     pub correlated_with: Vec<Correlation>,
 }
 
+impl ParameterRow {
+    /// What a reader should know of this parameter: at a bound, not
+    /// identifiable, correlated with another (`ρ +0.93 with vehicle mass`).
+    pub fn flags(&self) -> Vec<String> {
+        let mut flags = Vec::new();
+        if self.at_bound {
+            flags.push("at a bound".to_string());
+        }
+        if !self.identifiable {
+            flags.push("not identifiable".to_string());
+        }
+        for c in &self.correlated_with {
+            flags.push(format!("ρ {:+.2} with {}", c.correlation, c.label));
+        }
+        flags
+    }
+}
+
 /// A correlation with another parameter.
 #[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct Correlation {
@@ -428,16 +446,7 @@ pub fn markdown(r: &CalibrationReport) -> String {
         "| parameter | path | range | before | after | dL/du | d²L/du² | sensitivity | flags |\n|---|---|---|---|---|---|---|---|---|"
     );
     for p in &r.parameters {
-        let mut flags = Vec::new();
-        if p.at_bound {
-            flags.push("at a bound".to_string());
-        }
-        if !p.identifiable {
-            flags.push("not identifiable".to_string());
-        }
-        for c in &p.correlated_with {
-            flags.push(format!("ρ {:+.2} with {}", c.correlation, c.label));
-        }
+        let flags = p.flags();
         let _ = writeln!(
             s,
             "| {} | `{}` | {}–{} ({:?}, {:?}) | {} | {} | {:+.3} | {:.3} | {:.3} | {} |",

@@ -141,6 +141,60 @@ impl Default for Tolerances {
     }
 }
 
+impl Tolerances {
+    /// Checks one phase request against these settings (shared by every
+    /// [`Solver`]): a non-empty state of the system's size, a finite forward
+    /// time span, finite positive tolerances, `0 <= h_min < h_max`, a step
+    /// budget, and a finite positive initial step when one is given.
+    pub(crate) fn check_request(
+        &self,
+        sys: &dyn OdeSystem,
+        t0: f64,
+        y0: &[f64],
+        t_end: f64,
+        initial_step: Option<f64>,
+    ) -> Result<(), SolveError> {
+        let bad = |m: String| Err(SolveError::Invalid(m));
+        let n = sys.dim();
+        if n == 0 {
+            return bad("empty state".into());
+        }
+        if y0.len() != n {
+            return bad(format!("y0 has {} components, the system {n}", y0.len()));
+        }
+        if !t0.is_finite() || !t_end.is_finite() {
+            return bad(format!("non-finite time span [{t0}, {t_end}]"));
+        }
+        if t_end < t0 {
+            return bad(format!("t_end = {t_end} before t0 = {t0}"));
+        }
+        if !(self.rtol.is_finite() && self.rtol >= 0.0) {
+            return bad(format!("rtol = {} (need finite, >= 0)", self.rtol));
+        }
+        if !(self.atol.is_finite() && self.atol > 0.0) {
+            return bad(format!("atol = {} (need finite, > 0)", self.atol));
+        }
+        if self.h_max.is_nan() || self.h_max <= 0.0 {
+            return bad(format!("h_max = {} (need > 0)", self.h_max));
+        }
+        if !(self.h_min >= 0.0 && self.h_min < self.h_max) {
+            return bad(format!("h_min = {} (need 0 <= h_min < h_max)", self.h_min));
+        }
+        if self.max_steps == 0 {
+            return bad("max_steps = 0".into());
+        }
+        if !(self.event_tol.is_finite() && self.event_tol > 0.0) {
+            return bad(format!("event_tol = {} (need finite, > 0)", self.event_tol));
+        }
+        if let Some(h) = initial_step
+            && !(h.is_finite() && h > 0.0)
+        {
+            return bad(format!("initial step = {h} (need finite, > 0)"));
+        }
+        Ok(())
+    }
+}
+
 /// One accepted step, with dense output over `[t0, t1]`.
 pub trait DenseStep {
     /// Start of the step.

@@ -186,54 +186,6 @@ impl Rosw {
         self.events.fired()
     }
 
-    fn check_request(
-        &self,
-        sys: &dyn OdeSystem,
-        t0: f64,
-        y0: &[f64],
-        t_end: f64,
-    ) -> Result<(), SolveError> {
-        let tol = &self.tol;
-        let bad = |m: String| Err(SolveError::Invalid(m));
-        let n = sys.dim();
-        if n == 0 {
-            return bad("empty state".into());
-        }
-        if y0.len() != n {
-            return bad(format!("y0 has {} components, the system {n}", y0.len()));
-        }
-        if !t0.is_finite() || !t_end.is_finite() {
-            return bad(format!("non-finite time span [{t0}, {t_end}]"));
-        }
-        if t_end < t0 {
-            return bad(format!("t_end = {t_end} before t0 = {t0}"));
-        }
-        if !(tol.rtol.is_finite() && tol.rtol >= 0.0) {
-            return bad(format!("rtol = {} (need finite, >= 0)", tol.rtol));
-        }
-        if !(tol.atol.is_finite() && tol.atol > 0.0) {
-            return bad(format!("atol = {} (need finite, > 0)", tol.atol));
-        }
-        if tol.h_max.is_nan() || tol.h_max <= 0.0 {
-            return bad(format!("h_max = {} (need > 0)", tol.h_max));
-        }
-        if !(tol.h_min >= 0.0 && tol.h_min < tol.h_max) {
-            return bad(format!("h_min = {} (need 0 <= h_min < h_max)", tol.h_min));
-        }
-        if tol.max_steps == 0 {
-            return bad("max_steps = 0".into());
-        }
-        if !(tol.event_tol.is_finite() && tol.event_tol > 0.0) {
-            return bad(format!("event_tol = {} (need finite, > 0)", tol.event_tol));
-        }
-        if let Some(h) = self.initial_step
-            && !(h.is_finite() && h > 0.0)
-        {
-            return bad(format!("initial step = {h} (need finite, > 0)"));
-        }
-        Ok(())
-    }
-
     /// Forward-difference `J` at `(t, y)` with `f0 = f(t, y)`; returns the
     /// evaluations spent.
     fn jacobian(&mut self, sys: &dyn OdeSystem, t: f64) -> usize {
@@ -523,7 +475,8 @@ impl Solver for Rosw {
         observer: &mut dyn FnMut(&dyn DenseStep),
     ) -> Result<Phase, SolveError> {
         self.events.clear_fired();
-        self.check_request(sys, t0, y0, t_end)?;
+        self.tol
+            .check_request(sys, t0, y0, t_end, self.initial_step)?;
         let n = y0.len();
         let mut stats = Stats::default();
         if y0.iter().any(|v| !v.is_finite()) {

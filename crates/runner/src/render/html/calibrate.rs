@@ -30,16 +30,7 @@ fn parameters(r: &CalibrationReport) -> Table {
         .to_vec(),
     );
     for p in &r.parameters {
-        let mut flags = Vec::new();
-        if p.at_bound {
-            flags.push("at a bound".to_string());
-        }
-        if !p.identifiable {
-            flags.push("not identifiable".to_string());
-        }
-        for c in &p.correlated_with {
-            flags.push(format!("ρ {:+.2} with {}", c.correlation, c.label));
-        }
+        let flags = p.flags();
         t.rows.push(vec![
             Cell::text(&p.label),
             Cell::code(&p.path),
