@@ -22,21 +22,32 @@ use crate::trace::Trace;
 use crate::transmission::Transmission;
 use serde::{Deserialize, Serialize};
 
-/// A continuous run through a sequence of ranges.
+/// A continuous run through a sequence of ranges: where it drives, and
+/// under which operating condition.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContinuousRun {
     /// Operating condition.
     pub condition: OperatingCondition,
-    /// Ranges in order.
+    /// The drive through the ranges.
+    pub stages: Stages,
+}
+
+/// The stages of a continuous run: the ranges in driving order and the
+/// timing of the displacement ratio inside each (module docs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
+pub struct Stages {
+    /// Ranges in driving order, e.g. `F(H)`, `F1(P)`, ….
     pub ranges: Vec<String>,
     /// Start of the run, s.
     pub start_s: f64,
-    /// Length of each stage, s.
+    /// Length of every stage, s; the clutches switch at each stage end.
     pub stage_s: f64,
-    /// e hold after entering a stage, s.
+    /// Time the displacement ratio is held after a range change, s.
     pub hold_s: f64,
-    /// e ramp inside a stage, s.
+    /// Time of the linear ramp of e to the next synchronous value, s.
     pub ramp_s: f64,
     /// e at the start of the first stage.
     pub start_e: f64,
@@ -50,15 +61,17 @@ impl ContinuousRun {
     pub fn figure_11() -> Self {
         Self {
             condition: OperatingCondition::continuous_study(),
-            ranges: ["F(H)", "F1(P)", "F1(N)", "F2(P)", "F2(N)", "F3(P)", "F3(N)"]
-                .map(String::from)
-                .to_vec(),
-            start_s: 0.0,
-            stage_s: 10.0,
-            hold_s: 2.0,
-            ramp_s: 7.0,
-            start_e: -0.1,
-            final_e: -0.9,
+            stages: Stages {
+                ranges: ["F(H)", "F1(P)", "F1(N)", "F2(P)", "F2(N)", "F3(P)", "F3(N)"]
+                    .map(String::from)
+                    .to_vec(),
+                start_s: 0.0,
+                stage_s: 10.0,
+                hold_s: 2.0,
+                ramp_s: 7.0,
+                start_e: -0.1,
+                final_e: -0.9,
+            },
         }
     }
 }
@@ -100,9 +113,9 @@ pub fn simulate_continuous(
     let model = Model::new(transmission)?;
     let c = &run_spec.condition;
     for (what, v) in [
-        ("stage_s", run_spec.stage_s),
-        ("hold_s", run_spec.hold_s),
-        ("ramp_s", run_spec.ramp_s),
+        ("stage_s", run_spec.stages.stage_s),
+        ("hold_s", run_spec.stages.hold_s),
+        ("ramp_s", run_spec.stages.ramp_s),
     ] {
         check(
             || format!("continuous run {what}"),
@@ -111,12 +124,13 @@ pub fn simulate_continuous(
             "must be > 0",
         )?;
     }
-    if run_spec.hold_s + run_spec.ramp_s > run_spec.stage_s {
+    if run_spec.stages.hold_s + run_spec.stages.ramp_s > run_spec.stages.stage_s {
         return Err(SimError::InvalidShift(
             "hold_s + ramp_s exceeds stage_s".into(),
         ));
     }
     let ranges: Vec<usize> = run_spec
+        .stages
         .ranges
         .iter()
         .map(|r| model.range(r))
@@ -131,7 +145,7 @@ pub fn simulate_continuous(
     let mut knots = Vec::new();
     let mut windows = Vec::new();
     let mut changes = Vec::new();
-    let mut e_in = run_spec.start_e;
+    let mut e_in = run_spec.stages.start_e;
     for (j, w) in ranges.windows(2).enumerate() {
         let (from, to) = (&model.ranges[w[0]], &model.ranges[w[1]]);
         if from.sleeves != to.sleeves || from.clutches == to.clutches {
@@ -140,15 +154,18 @@ pub fn simulate_continuous(
                 from.name, to.name
             )));
         }
-        let t_j = run_spec.start_s + j as f64 * run_spec.stage_s;
-        let t_sw = t_j + run_spec.stage_s;
+        let t_j = run_spec.stages.start_s + j as f64 * run_spec.stages.stage_s;
+        let t_sw = t_j + run_spec.stages.stage_s;
         let mf = steady::range_mode(&model, w[0])?;
         let mt = steady::range_mode(&model, w[1])?;
         let e_sync = steady::synchronous_e_in(&model, (w[0], &mf), (w[1], &mt), c)?;
         knots.extend([
             (t_j, e_in),
-            (t_j + run_spec.hold_s, e_in),
-            (t_j + run_spec.hold_s + run_spec.ramp_s, e_sync),
+            (t_j + run_spec.stages.hold_s, e_in),
+            (
+                t_j + run_spec.stages.hold_s + run_spec.stages.ramp_s,
+                e_sync,
+            ),
         ]);
         for (i, cmds) in commands.iter_mut().enumerate() {
             if (from.clutches ^ to.clutches) >> i & 1 == 1 {
@@ -158,22 +175,25 @@ pub fn simulate_continuous(
         let stable = steady::compute_in(&model, w[1], &mt, e_sync, c)?;
         windows.push(WindowSpec {
             settings: index_settings(&model, &mf, &mt, t_sw, &stable, options),
-            t_end: t_sw + run_spec.hold_s,
+            t_end: t_sw + run_spec.stages.hold_s,
         });
         changes.push((format!("{} -> {}", from.name, to.name), t_sw, e_sync));
         e_in = e_sync;
     }
-    let last = run_spec.start_s + (ranges.len() - 1) as f64 * run_spec.stage_s;
+    let last = run_spec.stages.start_s + (ranges.len() - 1) as f64 * run_spec.stages.stage_s;
     knots.extend([
         (last, e_in),
-        (last + run_spec.hold_s, e_in),
-        (last + run_spec.hold_s + run_spec.ramp_s, run_spec.final_e),
+        (last + run_spec.stages.hold_s, e_in),
+        (
+            last + run_spec.stages.hold_s + run_spec.stages.ramp_s,
+            run_spec.stages.final_e,
+        ),
     ]);
     let sc = Scenario {
         initial_range: ranges[0],
-        e0: run_spec.start_e,
-        t0: run_spec.start_s,
-        t_max: last + run_spec.stage_s,
+        e0: run_spec.stages.start_e,
+        t0: run_spec.stages.start_s,
+        t_max: last + run_spec.stages.stage_s,
         commands,
         e_knots: knots,
         windows,

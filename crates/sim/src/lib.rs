@@ -16,7 +16,7 @@
 //!   bodies through ratios, the pump-controlled motor, the engine with its
 //!   governor, the load (bench dynamometer and the tractor's inertia), and
 //!   every range of the study's Table 1 as a set of engaged clutches.
-//! - **Constrained dynamics** ([`mode`]): couplings, sleeves and locked
+//! - **Constrained dynamics** (internal; `docs/model.md` §2): couplings, sleeves and locked
 //!   clutches are velocity constraints; each clutch mode is a null-space
 //!   reduction (built once per mode and cached), which gives the
 //!   accelerations, the torque in every locked clutch and the
@@ -93,8 +93,8 @@ pub mod error;
 mod hydrostatic;
 pub mod indices;
 mod load;
-pub mod mode;
-pub mod model;
+mod mode;
+mod model;
 mod options;
 mod pressure;
 mod ratio;
@@ -109,7 +109,7 @@ pub mod transmission;
 
 pub use condition::OperatingCondition;
 pub use conditions::{ClutchCondition, clutch_conditions};
-pub use continuous::{ContinuousOutcome, ContinuousRun, RangeChange, simulate_continuous};
+pub use continuous::{ContinuousOutcome, ContinuousRun, RangeChange, Stages, simulate_continuous};
 pub use energy::EnergyBalance;
 pub use error::{Result, SimError};
 pub use indices::ShiftIndices;

@@ -62,14 +62,13 @@ pub struct Mode {
     /// Orthonormal basis of the null space (the free motions), `dof`
     /// vectors of length n.
     pub null: Vec<Vec<f64>>,
-    /// Orthonormal basis of the constraint rows, for span tests.
-    basis: Vec<Vec<f64>>,
     /// `projection` rearranged for [`Mode::accelerations`]: for each block of
     /// [`LANES`] rows, column by column, the block's entries (rows past `n`
     /// zero). Built once with the mode (it copies `projection`, which must
     /// not be changed after construction).
     blocks: Vec<[f64; LANES]>,
-    /// Bit `i`: [`Mode::spans`] of clutch `i`'s row (computed once).
+    /// Bit `i`: whether clutch `i`'s row lies in the span of the mode's
+    /// constraints (computed once).
     spans_clutch: u64,
     n: usize,
 }
@@ -308,7 +307,6 @@ impl Mode {
             load_reaction,
             compliance_reactions,
             null,
-            basis,
             n,
         })
     }
@@ -371,18 +369,12 @@ impl Mode {
         }
     }
 
-    /// [`Mode::spans`] of the row of clutch `i` of the model the mode was
-    /// built for.
+    /// Whether the row of clutch `i` of the model the mode was built for
+    /// lies in the span of this mode's constraints (a clutch whose slip the
+    /// others already hold at zero).
     #[inline]
     pub fn spans_clutch(&self, i: usize) -> bool {
         i < 64 && self.spans_clutch >> i & 1 == 1
-    }
-
-    /// Whether `row` lies in the span of this mode's constraints (a clutch
-    /// whose slip the others already hold at zero).
-    pub fn spans(&self, row: &[f64]) -> bool {
-        let mut v = row.to_vec();
-        reduce(&mut v, &self.basis) < RANK_TOL
     }
 }
 
@@ -414,9 +406,7 @@ impl ModeCache {
     pub fn len(&self) -> usize {
         self.modes.len()
     }
-
-    /// Whether none was built.
-    pub fn is_empty(&self) -> bool {
-        self.modes.is_empty()
-    }
 }
+
+#[cfg(test)]
+mod tests;

@@ -61,8 +61,6 @@ pub enum Transducer {
 /// The whole model.
 #[derive(Debug, Clone)]
 pub struct Model {
-    /// Layout name.
-    pub name: String,
     /// Body names.
     pub body_names: Vec<String>,
     /// Inertia per body incl. engine and load, kg·m².
@@ -339,7 +337,6 @@ impl Model {
                 .map_or(Transducer::LoadBody, Transducer::Compliance)
         };
         let model = Self {
-            name: t.name.clone(),
             input: body(&t.shafts.input, "shafts.input")?,
             hm_output: body(&t.shafts.hm_output, "shafts.hm_output")?,
             output,

@@ -117,11 +117,6 @@ impl Table {
     pub fn min_value(&self) -> f64 {
         self.y.iter().copied().fold(f64::INFINITY, f64::min)
     }
-
-    /// Largest value on the table.
-    pub fn max_value(&self) -> f64 {
-        self.y.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-    }
 }
 
 #[cfg(test)]

@@ -4,8 +4,8 @@
 use schemars::JsonSchema;
 use serde::Serialize;
 
+use crate::contract::design::ContinuousSummary;
 use crate::contract::run::{Figures, RunStatus};
-use crate::input::design::continuous::ContinuousDesign;
 
 /// The report of a continuous run.
 #[derive(Debug, Clone, Serialize, JsonSchema)]
@@ -14,8 +14,8 @@ pub struct ContinuousReport {
     pub schema_version: u32,
     /// Always `"continuous"`.
     pub kind: String,
-    /// The design, as loaded.
-    pub design: ContinuousDesign,
+    /// The design: what of it the report's reader needs.
+    pub design: ContinuousSummary,
     /// Whether the simulation finished.
     pub status: RunStatus,
     /// The simulator's error when the run failed.

@@ -10,6 +10,7 @@
 pub mod analyze;
 pub mod calibration;
 pub mod continuous;
+pub mod design;
 pub mod indices;
 pub mod published;
 pub mod run;
@@ -18,4 +19,4 @@ pub mod sweep;
 pub mod taguchi;
 
 /// Version of the report formats. Bump it on any incompatible change.
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;

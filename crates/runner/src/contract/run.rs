@@ -7,7 +7,9 @@ use schemars::JsonSchema;
 use serde::Serialize;
 
 use crate::contract::analyze::AnalyzeReport;
-use crate::input::design::{Design, SameSchedule};
+use crate::contract::design::DesignSummary;
+use crate::contract::indices::IndexFigures;
+use crate::input::design::SameSchedule;
 
 /// The report of one design.
 #[derive(Debug, Clone, Serialize, JsonSchema)]
@@ -16,8 +18,8 @@ pub struct RunReport {
     pub schema_version: u32,
     /// Always `"run"`.
     pub kind: String,
-    /// The design, as loaded.
-    pub design: Design,
+    /// The design: what of it the report's reader needs.
+    pub design: DesignSummary,
     /// Every run, in run order, failed ones included.
     pub runs: Vec<RunRecord>,
     /// Range analysis, ANOVA, balance and sequence of the simulated indices;
@@ -74,41 +76,16 @@ pub struct CommandRef {
     pub time_s: f64,
 }
 
-/// The figures of one simulated shift.
+/// The figures of one simulated shift: its indices, the one type
+/// `hmcvt simulate` and `hmcvt indices` report too ([`IndexFigures`], its
+/// fields inline in the JSON), and what the simulation says of itself.
 #[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct Figures {
     /// Displacement ratio held during the shift (the synchronous value).
     pub e: f64,
-    /// Stable output speed n̄, r/min.
-    pub stable_output_speed_rpm: f64,
-    /// Stable output torque T̄, N·m.
-    pub stable_output_torque_nm: f64,
-    /// Index I: signed speed drop δ, %.
-    pub speed_drop_percent: f64,
-    /// Index II: dynamic load coefficient γ.
-    pub load_coefficient: f64,
-    /// Index III: HM shaft impact as vehicle jerk, m/s³.
-    pub hm_shaft_impact_m_s3: f64,
-    /// When, s (`null` if it never happened).
-    pub hm_shaft_impact_at_s: Option<f64>,
-    /// Index IV: output shaft impact as vehicle jerk, m/s³.
-    pub output_impact_m_s3: f64,
-    /// When, s (`null` if it never happened).
-    pub output_impact_at_s: Option<f64>,
-    /// Shift time, s (`null` if the speed never left the 99 % band or never came back).
-    pub shift_time_s: Option<f64>,
-    /// Lowest output speed, r/min.
-    pub min_output_speed_rpm: f64,
-    /// When, s (`null` if it never happened).
-    pub min_output_speed_at_s: Option<f64>,
-    /// Highest output torque, N·m.
-    pub max_output_torque_nm: f64,
-    /// When, s (`null` if it never happened).
-    pub max_output_torque_at_s: Option<f64>,
-    /// Friction work of every clutch, J.
-    pub friction_work_j: f64,
-    /// Per clutch: friction work and peak slip power.
-    pub clutches: Vec<ClutchRef>,
+    /// Every index of the shift.
+    #[serde(flatten)]
+    pub indices: IndexFigures,
     /// Whether the run settled before its horizon.
     pub settled: bool,
     /// Accepted integration steps (`null` for a range change inside a
@@ -116,17 +93,6 @@ pub struct Figures {
     pub steps: Option<usize>,
     /// Right-hand-side evaluations (`null` likewise).
     pub rhs_evals: Option<usize>,
-}
-
-/// Per-clutch figures.
-#[derive(Debug, Clone, Serialize, JsonSchema)]
-pub struct ClutchRef {
-    /// Clutch.
-    pub name: String,
-    /// Friction work, J.
-    pub friction_work_j: f64,
-    /// Peak slip power, W.
-    pub peak_slip_power_w: f64,
 }
 
 /// Runs ranked by their weighted index ranks (rule in `docs/design.md`).
@@ -193,6 +159,9 @@ pub struct SideBySide {
     pub run_figures: Vec<Pair>,
     /// Range-analysis figures (R, schemes, intervals).
     pub analysis: Vec<Pair>,
+    /// Whether the study published a range analysis this design's report
+    /// has no counterpart for (the runs were not analysed).
+    pub analysis_unmatched: bool,
     /// The study's sequence and this model's.
     pub sequence: Option<TextPair>,
     /// The study's best run and this model's.

@@ -61,9 +61,9 @@ pub fn runs_csv(r: &RunReport) -> anyhow::Result<String> {
         }
         row.extend(run.responses.iter().map(|v| cell(*v)));
         let f = run.figures.as_ref();
-        row.push(cell(f.and_then(|f| f.shift_time_s)));
-        row.push(cell(f.map(|f| f.min_output_speed_rpm)));
-        row.push(cell(f.map(|f| f.max_output_torque_nm)));
+        row.push(cell(f.and_then(|f| f.indices.shift_time_s)));
+        row.push(cell(f.map(|f| f.indices.min_output_speed_rpm)));
+        row.push(cell(f.map(|f| f.indices.max_output_torque_nm)));
         row.push(cell(r.ranking.score[k]));
         row.push(match run.status {
             RunStatus::Ok => "ok".to_string(),

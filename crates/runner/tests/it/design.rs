@@ -824,6 +824,12 @@ fn numbers() {
             json(|v| v["published"]["run_figures"][0]["output_impact"] = json!(-1e300)),
             "Ok",
         ),
+        // A figure the model has no counterpart for was silently dropped.
+        case(
+            T7,
+            json(|v| v["published"]["run_figures"][1]["min_output_speed"] = json!(1021.8)),
+            "published.run_figures[1]: unknown figure \"min_output_speed\" (one of min_output_speed_rpm, min_output_speed_time_s, speed_drop_percent, max_output_torque_nm, max_output_torque_time_s, load_coefficient, hm_shaft_impact, hm_shaft_impact_time_s, output_impact, output_impact_time_s, shift_time_s)",
+        ),
         case(
             L9,
             json(|v| v["indices"][0]["goal"] = json!({ "nominal": "x" })),

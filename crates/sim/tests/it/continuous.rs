@@ -22,7 +22,7 @@ fn figure_11_runs_through_all_ranges() {
         let at = tr
             .rows
             .iter()
-            .find(|r| r.t_s >= s.at_s + run.hold_s - 1e-9)
+            .find(|r| r.t_s >= s.at_s + run.stages.hold_s - 1e-9)
             .unwrap();
         let nbar = s.indices.stable_output_speed_rpm;
         assert!(

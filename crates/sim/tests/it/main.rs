@@ -2,7 +2,6 @@
 
 mod common;
 mod compliance;
-mod conditions;
 mod continuous;
 mod convergence;
 mod domain;

@@ -61,7 +61,7 @@ pub fn run(loaded: &LoadedContinuous) -> ContinuousDone {
         report: ContinuousReport {
             schema_version: SCHEMA_VERSION,
             kind: "continuous".into(),
-            design: loaded.design.clone(),
+            design: crate::contract::design::ContinuousSummary::from(loaded),
             status,
             error,
             range_changes,

@@ -12,6 +12,7 @@ use super::side_by_side;
 use crate::commands::analyze::{self, Request};
 use crate::contract::SCHEMA_VERSION;
 use crate::contract::analyze::AnalyzeReport;
+use crate::contract::design::DesignSummary;
 use crate::contract::run::{RunRecord, RunReport, RunStatus};
 use crate::error::input;
 use crate::input::design::Loaded;
@@ -130,7 +131,7 @@ pub fn run_design(loaded: &Loaded, cfg: &RunConfig) -> anyhow::Result<DesignRun>
     let report = RunReport {
         schema_version: SCHEMA_VERSION,
         kind: "run".into(),
-        design: d.clone(),
+        design: DesignSummary::from(loaded),
         runs: records,
         analysis,
         ranking,

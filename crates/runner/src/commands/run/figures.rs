@@ -2,7 +2,8 @@
 
 use hmcvt_sim::Outcome;
 
-use crate::contract::run::{ClutchRef, CommandRef, Figures};
+use crate::contract::indices::IndexFigures;
+use crate::contract::run::{CommandRef, Figures};
 use crate::input::design::{Quantity, RunPlan};
 
 /// The value of a design quantity in a simulated shift; `None` where the
@@ -40,29 +41,7 @@ pub fn figures_of(
 ) -> Figures {
     Figures {
         e,
-        stable_output_speed_rpm: i.stable_output_speed_rpm,
-        stable_output_torque_nm: i.stable_output_torque_nm,
-        speed_drop_percent: i.speed_drop_percent,
-        load_coefficient: i.load_coefficient,
-        hm_shaft_impact_m_s3: i.hm_impact_m_s3,
-        hm_shaft_impact_at_s: i.hm_impact_at_s,
-        output_impact_m_s3: i.output_impact_m_s3,
-        output_impact_at_s: i.output_impact_at_s,
-        shift_time_s: i.shift_time_s,
-        min_output_speed_rpm: i.min_output_speed_rpm,
-        min_output_speed_at_s: i.min_output_speed_at_s,
-        max_output_torque_nm: i.max_output_torque_nm,
-        max_output_torque_at_s: i.max_output_torque_at_s,
-        friction_work_j: i.clutches.iter().map(|c| c.friction_work_j).sum(),
-        clutches: i
-            .clutches
-            .iter()
-            .map(|c| ClutchRef {
-                name: c.name.clone(),
-                friction_work_j: c.friction_work_j,
-                peak_slip_power_w: c.peak_slip_power_w,
-            })
-            .collect(),
+        indices: IndexFigures::from(i),
         settled,
         steps: stats.map(|s| s.steps),
         rhs_evals: stats.map(|s| s.rhs_evals),

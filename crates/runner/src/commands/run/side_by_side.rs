@@ -8,14 +8,20 @@
 use serde_json::{Value, json};
 
 use crate::contract::analyze::AnalyzeReport;
+use crate::contract::indices::IndexFigures;
 use crate::contract::run::{
     BestRunPair, Confirmation, Pair, Ranking, RunRecord, SideBySide, TextPair,
 };
 use crate::input::design::Loaded;
 
-/// The model's value of a Table-7 style run figure.
+/// The model's value of a Table-7 style run figure (the keys are
+/// [`crate::input::design::RUN_FIGURES`], which a design's validation
+/// checks).
 fn run_figure(r: &RunRecord, key: &str) -> Option<f64> {
-    let f = r.figures.as_ref()?;
+    figure(&r.figures.as_ref()?.indices, key)
+}
+
+fn figure(f: &IndexFigures, key: &str) -> Option<f64> {
     Some(match key {
         "min_output_speed_rpm" => f.min_output_speed_rpm,
         "min_output_speed_time_s" => f.min_output_speed_at_s?,
@@ -23,7 +29,7 @@ fn run_figure(r: &RunRecord, key: &str) -> Option<f64> {
         "max_output_torque_nm" => f.max_output_torque_nm,
         "max_output_torque_time_s" => f.max_output_torque_at_s?,
         "load_coefficient" => f.load_coefficient,
-        "hm_shaft_impact" => f.hm_shaft_impact_m_s3,
+        "hm_shaft_impact" => f.hm_shaft_impact_m_s3?,
         "hm_shaft_impact_time_s" => f.hm_shaft_impact_at_s?,
         "output_impact" => f.output_impact_m_s3,
         "output_impact_time_s" => f.output_impact_at_s?,
@@ -161,9 +167,47 @@ pub fn compare(
         source: p.source.clone(),
         responses,
         run_figures,
+        analysis_unmatched: p.analysis_file.is_some() && analysis.is_none(),
         analysis: pairs,
         sequence,
         best_run,
         notes: p.notes.clone(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::input::design::RUN_FIGURES;
+
+    #[test]
+    fn every_run_figure_a_design_may_give_has_a_model_figure() {
+        let f = IndexFigures {
+            stable_output_speed_rpm: 1.0,
+            stable_output_torque_nm: 1.0,
+            speed_drop_percent: 1.0,
+            load_coefficient: 1.0,
+            hm_shaft_impact_m_s3: Some(1.0),
+            hm_shaft_impact_rad_s3: Some(1.0),
+            hm_shaft_impact_at_s: Some(1.0),
+            output_impact_m_s3: 1.0,
+            output_impact_rad_s3: 1.0,
+            output_impact_at_s: Some(1.0),
+            shift_time_s: Some(1.0),
+            left_band: true,
+            back_in_band: true,
+            min_output_speed_rpm: 1.0,
+            min_output_speed_at_s: Some(1.0),
+            max_output_speed_rpm: 1.0,
+            max_output_speed_at_s: Some(1.0),
+            max_output_torque_nm: 1.0,
+            max_output_torque_at_s: Some(1.0),
+            friction_work_j: Some(1.0),
+            clutches: Vec::new(),
+        };
+        for key in RUN_FIGURES {
+            assert_eq!(figure(&f, key), Some(1.0), "{key}");
+        }
+        assert_eq!(figure(&f, "shift_time"), None);
+    }
 }

@@ -8,7 +8,7 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use hmcvt_sim::{ContinuousRun, OperatingCondition, Transmission};
+use hmcvt_sim::{ContinuousRun, OperatingCondition, Stages, Transmission};
 
 use super::types::TransmissionRef;
 use crate::error::input;
@@ -30,7 +30,7 @@ pub struct ContinuousDesign {
     #[serde(default)]
     pub transmission: TransmissionRef,
     /// The drive through the ranges.
-    pub continuous: ContinuousSpec,
+    pub continuous: Stages,
     /// Trace sample rate for the plot, Hz (at least 100 so the impact, a
     /// 10 ms second difference, can be drawn).
     #[serde(default = "default_trace_rate")]
@@ -46,26 +46,6 @@ fn default_trace_rate() -> f64 {
 
 /// Longest continuous run, s.
 pub const MAX_LENGTH_S: f64 = 600.0;
-
-/// The stages of a continuous run (see `hmcvt_sim::ContinuousRun`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct ContinuousSpec {
-    /// Ranges in driving order, e.g. `F(H)`, `F1(P)`, ….
-    pub ranges: Vec<String>,
-    /// Start of the run, s.
-    pub start_s: f64,
-    /// Length of every stage, s; the clutches switch at each stage end.
-    pub stage_s: f64,
-    /// Time the displacement ratio is held after a range change, s.
-    pub hold_s: f64,
-    /// Time of the linear ramp of e to the next synchronous value, s.
-    pub ramp_s: f64,
-    /// e at the start of the first stage.
-    pub start_e: f64,
-    /// e at the end of the last stage.
-    pub final_e: f64,
-}
 
 /// The study's account of the run: it publishes a figure, not numbers.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -223,16 +203,9 @@ pub fn parse(
 impl LoadedContinuous {
     /// The simulator's description of the run.
     pub fn run(&self) -> ContinuousRun {
-        let c = &self.design.continuous;
         ContinuousRun {
             condition: self.design.condition,
-            ranges: c.ranges.clone(),
-            start_s: c.start_s,
-            stage_s: c.stage_s,
-            hold_s: c.hold_s,
-            ramp_s: c.ramp_s,
-            start_e: c.start_e,
-            final_e: c.final_e,
+            stages: self.design.continuous.clone(),
         }
     }
 }

@@ -23,6 +23,7 @@ mod validate;
 
 pub use load::{AnyDesign, load, load_any, load_transmission, parse, reader};
 pub use loaded::{Loaded, RunPlan};
+pub use numbers::RUN_FIGURES;
 pub use shifted::{SameSchedule, same_schedules};
 pub use types::{
     Design, Experiment, FactorSpec, FixedCommand, IndexSpec, PublishedFigures, Quantity, ShiftSpec,

@@ -130,6 +130,22 @@ pub(super) fn check_numbers(design: &Design, origin: &str) -> anyhow::Result<()>
     Ok(())
 }
 
+/// The figures a design's `published.run_figures` may give per run (the
+/// study's Table 7), each compared with this model's figure of that name.
+pub const RUN_FIGURES: [&str; 11] = [
+    "min_output_speed_rpm",
+    "min_output_speed_time_s",
+    "speed_drop_percent",
+    "max_output_torque_nm",
+    "max_output_torque_time_s",
+    "load_coefficient",
+    "hm_shaft_impact",
+    "hm_shaft_impact_time_s",
+    "output_impact",
+    "output_impact_time_s",
+    "shift_time_s",
+];
+
 pub(super) fn check_published(
     p: &PublishedFigures,
     runs: usize,
@@ -143,6 +159,16 @@ pub(super) fn check_published(
         ));
     }
     for (r, figs) in p.run_figures.iter().enumerate() {
+        if let Some(k) = figs.keys().find(|k| !RUN_FIGURES.contains(&k.as_str())) {
+            return Err(bad(
+                &format!("run_figures[{r}]"),
+                format!(
+                    "unknown figure \"{}\" (one of {})",
+                    crate::error::cell(k),
+                    RUN_FIGURES.join(", ")
+                ),
+            ));
+        }
         if let Some((k, v)) = figs.iter().find(|(_, v)| !v.is_finite()) {
             return Err(bad(
                 &format!("run_figures[{r}].{k}"),

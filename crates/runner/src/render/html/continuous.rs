@@ -62,14 +62,14 @@ pub fn render(p: &mut Page, r: &ContinuousReport, plot: Option<&Plot>) {
             Cell::text(&s.shift),
             Cell::num(num(s.at_s, 2)),
             Cell::num(num(f.e, 4)),
-            Cell::num(num(f.stable_output_speed_rpm, 1)),
-            Cell::num(num(f.speed_drop_percent, 2)),
-            Cell::num(num(f.load_coefficient, 3)),
-            Cell::num(num(f.hm_shaft_impact_m_s3, 2)),
-            Cell::num(num(f.output_impact_m_s3, 2)),
-            Cell::num(opt(f.shift_time_s, 3)),
-            Cell::num(num(f.min_output_speed_rpm, 1)),
-            Cell::num(num(f.max_output_torque_nm, 1)),
+            Cell::num(num(f.indices.stable_output_speed_rpm, 1)),
+            Cell::num(num(f.indices.speed_drop_percent, 2)),
+            Cell::num(num(f.indices.load_coefficient, 3)),
+            Cell::num(opt(f.indices.hm_shaft_impact_m_s3, 2)),
+            Cell::num(num(f.indices.output_impact_m_s3, 2)),
+            Cell::num(opt(f.indices.shift_time_s, 3)),
+            Cell::num(num(f.indices.min_output_speed_rpm, 1)),
+            Cell::num(num(f.indices.max_output_torque_nm, 1)),
         ]);
     }
     p.table(&t);

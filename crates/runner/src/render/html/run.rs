@@ -133,9 +133,9 @@ fn runs_table(r: &RunReport) -> Table {
         }
         row.extend(run.responses.iter().map(|v| Cell::num(opt(*v, 4))));
         let f = run.figures.as_ref();
-        row.push(Cell::num(opt(f.and_then(|f| f.shift_time_s), 3)));
-        row.push(Cell::num(opt(f.map(|f| f.min_output_speed_rpm), 1)));
-        row.push(Cell::num(opt(f.map(|f| f.max_output_torque_nm), 1)));
+        row.push(Cell::num(opt(f.and_then(|f| f.indices.shift_time_s), 3)));
+        row.push(Cell::num(opt(f.map(|f| f.indices.min_output_speed_rpm), 1)));
+        row.push(Cell::num(opt(f.map(|f| f.indices.max_output_torque_nm), 1)));
         row.push(Cell::num(opt(r.ranking.score.get(k).copied().flatten(), 1)));
         row.push(Cell::text(match &run.error {
             Some(e) => format!("failed: {e}"),

@@ -72,14 +72,18 @@ pub fn render(r: &ContinuousReport, st: Style) -> String {
             Cell::new(&s.shift),
             num(s.at_s, 2),
             num(f.e, 4),
-            num(f.stable_output_speed_rpm, 1),
-            num(f.speed_drop_percent, 2),
-            num(f.load_coefficient, 3),
-            num(f.hm_shaft_impact_m_s3, 2),
-            num(f.output_impact_m_s3, 2),
-            f.shift_time_s.map_or_else(|| Cell::new("—"), |x| num(x, 3)),
-            num(f.min_output_speed_rpm, 1),
-            num(f.max_output_torque_nm, 1),
+            num(f.indices.stable_output_speed_rpm, 1),
+            num(f.indices.speed_drop_percent, 2),
+            num(f.indices.load_coefficient, 3),
+            f.indices
+                .hm_shaft_impact_m_s3
+                .map_or_else(|| Cell::new("—"), |x| num(x, 2)),
+            num(f.indices.output_impact_m_s3, 2),
+            f.indices
+                .shift_time_s
+                .map_or_else(|| Cell::new("—"), |x| num(x, 3)),
+            num(f.indices.min_output_speed_rpm, 1),
+            num(f.indices.max_output_torque_nm, 1),
         ]);
     }
     out.push_str(&st.table_with_notes(&t, &[]));

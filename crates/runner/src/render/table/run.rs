@@ -150,7 +150,7 @@ pub fn render(r: &RunReport, st: Style) -> String {
     }
     if let Some(p) = &r.published {
         out.push('\n');
-        out.push_str(&published(r, p, st));
+        out.push_str(&published(p, st));
     }
     out
 }
@@ -196,9 +196,9 @@ fn runs_table(r: &RunReport, st: Style) -> String {
         }
         row.extend(run.responses.iter().map(|v| opt(*v, 4)));
         let f = run.figures.as_ref();
-        row.push(opt(f.and_then(|f| f.shift_time_s), 3));
-        row.push(opt(f.map(|f| f.min_output_speed_rpm), 1));
-        row.push(opt(f.map(|f| f.max_output_torque_nm), 1));
+        row.push(opt(f.and_then(|f| f.indices.shift_time_s), 3));
+        row.push(opt(f.map(|f| f.indices.min_output_speed_rpm), 1));
+        row.push(opt(f.map(|f| f.indices.max_output_torque_nm), 1));
         row.push(opt(r.ranking.score[k], 1));
         row.push(Cell::new(match &run.error {
             Some(e) => {
@@ -268,7 +268,7 @@ fn pairs_table(pairs: &[Pair], st: Style, with_run: bool) -> String {
     st.table_with_notes(&t, &[])
 }
 
-fn published(r: &RunReport, p: &crate::contract::run::SideBySide, st: Style) -> String {
+fn published(p: &crate::contract::run::SideBySide, st: Style) -> String {
     let mut out = st.heading(&format!("Beside the study ({})", p.source));
     let mut lines = Vec::new();
     if let Some(s) = &p.sequence {
@@ -308,12 +308,7 @@ fn published(r: &RunReport, p: &crate::contract::run::SideBySide, st: Style) -> 
         out.push('\n');
         out.push_str(&st.heading("Range analysis"));
         out.push_str(&pairs_table(&p.analysis, st, false));
-    } else if r.analysis.is_none()
-        && r.design
-            .published
-            .as_ref()
-            .is_some_and(|p| p.analysis_file.is_some())
-    {
+    } else if p.analysis_unmatched {
         out.push_str(
             "the study's range analysis has no counterpart: this design was not analysed\n",
         );

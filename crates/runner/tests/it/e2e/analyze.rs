@@ -117,7 +117,7 @@ fn json_validates_against_the_documented_schema() {
             .map(|e| format!("{}: {e}", e.instance_path))
             .collect();
         assert!(errors.is_empty(), "{errors:#?}");
-        assert_eq!(r["schema_version"], 1);
+        assert_eq!(r["schema_version"], super::SCHEMA_VERSION);
         for key in [
             "mean",
             "columns",

@@ -129,7 +129,7 @@ fn analytic_trace() {
     let path = p.to_str().unwrap();
     let args = ["--columns", ANALYTIC_COLUMNS, "--from-s", "0.5"];
     let r = indices_json(&[&[path][..], &args[..]].concat());
-    assert_eq!(r["schema_version"], 1);
+    assert_eq!(r["schema_version"], super::SCHEMA_VERSION);
     assert_eq!(r["kind"], "indices");
     assert_eq!(r["resampled"], false);
     assert_eq!(r["rows"], 2001);

@@ -21,6 +21,10 @@ mod taguchi;
 mod traps;
 
 use std::path::{Path, PathBuf};
+
+/// The reports' `schema_version` (`contract::SCHEMA_VERSION`); a bump must
+/// be made here too, on purpose.
+pub const SCHEMA_VERSION: u64 = 2;
 use std::process::{Command, Output};
 
 /// The repository root.

@@ -176,7 +176,7 @@ fn every_report_validates_against_its_schema_and_the_schemas_are_current() {
             let v: Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
             let kind = v["kind"].as_str().unwrap().to_string();
             let v = check(&kind, &p);
-            assert_eq!(v["schema_version"], 1);
+            assert_eq!(v["schema_version"], super::SCHEMA_VERSION);
             seen += 1;
         }
     }

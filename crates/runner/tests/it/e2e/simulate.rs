@@ -41,7 +41,7 @@ fn json_report() {
 #[test]
 fn shift_spellings_and_default_condition_agree() {
     let base = report(&[]);
-    assert_eq!(base["schema_version"], 1);
+    assert_eq!(base["schema_version"], super::SCHEMA_VERSION);
     assert_eq!(base["kind"], "simulate");
     assert_eq!(
         (base["from"].as_str(), base["to"].as_str()),

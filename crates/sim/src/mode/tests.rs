@@ -1,9 +1,10 @@
 //! The study's 37 clutch conditions come out of the data and every one is a
-//! valid constrained mode.
+//! valid constrained mode (unit tests: modes are internal to the model).
 
-use hmcvt_sim::mode::{Mode, ModeKey};
-use hmcvt_sim::model::Model;
-use hmcvt_sim::*;
+use super::{Mode, ModeKey};
+use crate::conditions::clutch_conditions;
+use crate::model::Model;
+use crate::transmission::Transmission;
 use nalgebra::DMatrix;
 
 #[test]
