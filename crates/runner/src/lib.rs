@@ -16,6 +16,11 @@
 //!   figures, the embedded designs), with one-line, place-naming errors;
 //! - [`error`] and `output` — the input error, and files written whole.
 //!
+//! The modules are public for the binary's integration tests, benches and
+//! examples (`tests/it`, `benches/`, `examples/accuracy.rs`), which drive
+//! the commands' internals; the package is not published and this is not a
+//! library API: library users take `hmcvt-doe` and `hmcvt-sim`.
+//!
 //! `main.rs` only parses the command line ([`cli::Cli`]) and maps errors to
 //! exit statuses: [`error::InputError`] (anything the user can fix) is
 //! status 2. This file only dispatches.
