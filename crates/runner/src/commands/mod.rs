@@ -8,6 +8,7 @@ pub mod calibrate;
 pub(crate) mod check;
 pub(crate) mod format;
 pub mod indices;
+pub mod noise;
 pub mod ranges;
 pub mod reproduce;
 pub mod run;

@@ -9,6 +9,7 @@ pub(crate) mod file;
 pub(crate) mod fnv;
 pub(crate) mod json;
 pub mod kind;
+pub mod noise;
 pub(crate) mod limits;
 pub mod published;
 pub mod responses;

@@ -19,11 +19,12 @@ use std::path::Path;
 use hmcvt_sim::{OperatingCondition, Transmission};
 use serde::{Deserialize, Serialize};
 
-use super::rng::SplitMix64;
+pub use crate::commands::noise::Point;
+use crate::commands::noise::draws;
 use crate::error::input;
 use crate::input::design::{self, Design, Loaded, TransmissionRef};
 use crate::input::fnv::Fnv;
-use crate::input::sweep::{self as file, Parameter, SweepFile};
+use crate::input::sweep::{self as file, SweepFile};
 
 /// Version of the manifest and record formats.
 pub const FORMAT_VERSION: u32 = 1;
@@ -91,19 +92,6 @@ pub struct RunSpec {
     pub inertia_scale: BTreeMap<String, f64>,
 }
 
-/// The parameters of one (condition, replicate).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Point {
-    /// Operating condition.
-    pub operating: OperatingCondition,
-    /// κ factor per clutch, transmission order.
-    pub kappa: Vec<f64>,
-    /// μ factor per clutch, transmission order.
-    pub mu: Vec<f64>,
-    /// Inertia factor per body, transmission order.
-    pub inertia: Vec<f64>,
-}
-
 impl Sweep {
     /// Reads a sweep file and its base design (relative to it).
     pub fn load(path: &Path) -> anyhow::Result<Self> {
@@ -146,6 +134,12 @@ impl Sweep {
         mut design: Design,
         transmission: Transmission,
     ) -> anyhow::Result<Self> {
+        if design.noise.is_some() {
+            return Err(input(format!(
+                "{origin}: design: {} declares noise; a sweep's noise replicates go in the sweep file's \"noise\"",
+                file.design
+            )));
+        }
         // Rebuild the design from its canonical form, so that `sweep` and
         // `merge` analyse exactly the same thing.
         design.transmission = TransmissionRef::Path("manifest:transmission".into());
@@ -165,18 +159,7 @@ impl Sweep {
         let conditions = file.grid.iter().map(|a| a.values.len()).product::<usize>();
         let (replicates, noise) = match &file.noise {
             None => (1, vec![Vec::new()]),
-            Some(n) => (
-                n.replicates,
-                (0..n.replicates)
-                    .map(|r| {
-                        n.factors
-                            .iter()
-                            .enumerate()
-                            .map(|(f, nf)| SplitMix64::stream(n.seed, r, f).draw(&nf.distribution))
-                            .collect()
-                    })
-                    .collect(),
-            ),
+            Some(n) => (n.replicates, draws(n)),
         };
         let design_runs = loaded.runs.len();
         let mut sweep = Self {
@@ -271,12 +254,7 @@ impl Sweep {
     /// The parameters of a (condition, replicate).
     pub fn point(&self, condition: usize, replicate: usize) -> Point {
         let t = &self.loaded.transmission;
-        let mut p = Point {
-            operating: self.loaded.design.condition,
-            kappa: vec![1.0; t.clutches.len()],
-            mu: vec![1.0; t.clutches.len()],
-            inertia: vec![1.0; t.bodies.len()],
-        };
+        let mut p = Point::new(self.loaded.design.condition, t);
         let grid = self
             .file
             .grid
@@ -290,35 +268,7 @@ impl Sweep {
                 .map(|(f, &v)| (f.parameter, &f.clutches, &f.bodies, v, true))
         });
         for (param, clutches, bodies, v, offset) in grid.chain(noise) {
-            let set = |x: &mut f64| {
-                if offset { *x += v } else { *x = v }
-            };
-            let o = &mut p.operating;
-            match param {
-                Parameter::EngineSpeedRpm => set(&mut o.engine_speed_rpm),
-                Parameter::LoadTorqueNm => set(&mut o.load_torque_nm),
-                Parameter::MainPressureBar => set(&mut o.main_pressure_bar),
-                Parameter::SpeedValveFlowLMin => set(&mut o.speed_valve_flow_l_min),
-                Parameter::KappaScale | Parameter::MuScale => {
-                    let target = if param == Parameter::KappaScale {
-                        &mut p.kappa
-                    } else {
-                        &mut p.mu
-                    };
-                    for (i, c) in t.clutches.iter().enumerate() {
-                        if clutches.is_empty() || clutches.contains(&c.name) {
-                            target[i] *= v;
-                        }
-                    }
-                }
-                Parameter::InertiaScale => {
-                    for (i, b) in t.bodies.iter().enumerate() {
-                        if bodies.is_empty() || bodies.contains(&b.name) {
-                            p.inertia[i] *= v;
-                        }
-                    }
-                }
-            }
+            p.set(t, param, clutches, bodies, v, offset);
         }
         p
     }
@@ -356,43 +306,5 @@ impl Sweep {
             mu_scale: not_one(&mut t.clutches.iter().map(|c| &c.name), &p.mu),
             inertia_scale: not_one(&mut t.bodies.iter().map(|b| &b.name), &p.inertia),
         }
-    }
-}
-
-impl Point {
-    /// The transmission with this point's factors applied. A clutch whose κ
-    /// or μ changes gets its own copy of its actuator or lining (others may
-    /// share them): `κ_on = Q / compliance` rises by the factor, as does the
-    /// release rate κ_off; both friction coefficients scale by μ's factor.
-    pub fn apply(&self, base: &Transmission) -> Transmission {
-        let mut t = base.clone();
-        for (i, c) in t.clutches.iter_mut().enumerate() {
-            if self.mu[i] != 1.0
-                && let Some(m) = base.friction_materials.get(&c.material)
-            {
-                let mut m = m.clone();
-                m.static_coefficient *= self.mu[i];
-                for k in &mut m.kinetic.coefficient {
-                    *k *= self.mu[i];
-                }
-                let name = format!("{}@{}", c.material, c.name);
-                t.friction_materials.insert(name.clone(), m);
-                c.material = name;
-            }
-            if self.kappa[i] != 1.0
-                && let Some(a) = base.actuators.get(&c.actuator)
-            {
-                let mut a = a.clone();
-                a.compliance_l_per_bar /= self.kappa[i];
-                a.release_rate_bar_s *= self.kappa[i];
-                let name = format!("{}@{}", c.actuator, c.name);
-                t.actuators.insert(name.clone(), a);
-                c.actuator = name;
-            }
-        }
-        for (b, f) in t.bodies.iter_mut().zip(&self.inertia) {
-            b.inertia_kg_m2 *= f;
-        }
-        t
     }
 }

@@ -11,7 +11,7 @@
 //! from `+ − × ÷` only ([`ln`]), and `sqrt` is correctly rounded by IEEE 754,
 //! so unlike the platform's `libm` the result is bit-identical everywhere.
 
-use crate::input::sweep::Distribution;
+use crate::input::noise::Distribution;
 
 /// SplitMix64.
 #[derive(Debug, Clone)]

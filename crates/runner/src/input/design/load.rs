@@ -101,6 +101,7 @@ fn parse_inner(
     origin: &str,
     read: impl Fn(&str, &str) -> anyhow::Result<(String, String)>,
 ) -> anyhow::Result<Loaded> {
+    refuse_plain_replicates(text, origin)?;
     let design: Design = crate::input::json::deserialize(text, origin)?;
     let transmission = design.transmission.load(&read)?;
     let mut loaded = validate(design, origin, transmission)?;
@@ -130,4 +131,24 @@ fn parse_inner(
         }
     }
     Ok(loaded)
+}
+
+/// A top-level `"replicates"`: the model is deterministic, so replicates
+/// without noise would be identical simulations; the error says so and
+/// names what does make replicates (`noise`).
+fn refuse_plain_replicates(text: &str, origin: &str) -> anyhow::Result<()> {
+    let Ok(serde_json::Value::Object(m)) = serde_json::from_str::<serde_json::Value>(text) else {
+        return Ok(());
+    };
+    let Some(v) = m.get("replicates") else {
+        return Ok(());
+    };
+    let n = match v.as_u64() {
+        Some(n) => format!("{n} replicates"),
+        None => "replicates".to_string(),
+    };
+    Err(input(format!(
+        "{origin}: replicates: the model is deterministic, so {n} of a run without noise are the same simulation and give the same result (no spread, no S/N); \
+         declare \"noise\": {{\"seed\": …, \"replicates\": …, \"factors\": [the sweep's noise factors]}} to simulate every run under varied conditions (docs/taguchi.md)"
+    )))
 }

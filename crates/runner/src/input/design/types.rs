@@ -56,6 +56,14 @@ pub struct Design {
     pub first_command_s: Option<f64>,
     /// The indices analysed, in report order.
     pub indices: Vec<IndexSpec>,
+    /// Noise replicates (an outer array of drawn noise conditions, the
+    /// sweep's noise factors): every run is simulated under each of them,
+    /// and each index's response of a run is their mean, with an S/N ratio
+    /// by the index's goal (docs/taguchi.md). Without it every run is
+    /// simulated once: the model is deterministic, so plain replicates
+    /// would be identical.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise: Option<crate::input::noise::Noise>,
     /// A run ends at the latest this long after its last command, s (it
     /// ends earlier once settled). Default: the simulator's.
     #[serde(default)]

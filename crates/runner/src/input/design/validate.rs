@@ -32,6 +32,7 @@ pub(super) fn validate(
     check_factors(&design, origin)?;
     check_indices(&design, origin)?;
     let (array, orthogonal) = array_of(&design, origin)?;
+    check_noise(&design, origin, &transmission, array.runs())?;
     let (columns, interactions, runs) = runs_of(&design, origin, &transmission, &array)?;
     if let Some(p) = &design.published {
         check_published(p, array.runs(), origin)?;
@@ -283,4 +284,41 @@ pub(crate) fn is_file_name(name: &str) -> bool {
         && name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+}
+
+/// The noise block: the sweep's checks, names known to the transmission,
+/// and at most [`crate::input::noise::MAX_SIMULATIONS`] simulations.
+fn check_noise(
+    design: &Design,
+    origin: &str,
+    transmission: &Transmission,
+    runs: usize,
+) -> anyhow::Result<()> {
+    use crate::input::noise;
+    let Some(n) = &design.noise else {
+        return Ok(());
+    };
+    let bad = |place: &str, msg: String| bad(origin, place, msg);
+    noise::check(n, "noise", &bad)?;
+    for (f, x) in n.factors.iter().enumerate() {
+        noise::check_selector(
+            &format!("noise.factors[{f}]"),
+            x.parameter,
+            &x.clutches,
+            &x.bodies,
+            transmission,
+            &bad,
+        )?;
+    }
+    let total = (runs as u64).saturating_mul(n.replicates as u64);
+    if total > noise::MAX_SIMULATIONS {
+        return Err(bad(
+            "noise.replicates",
+            format!(
+                "{total} simulations (replicates × runs), at most {}",
+                noise::MAX_SIMULATIONS
+            ),
+        ));
+    }
+    Ok(())
 }
