@@ -40,6 +40,7 @@ use crate::error::{DoeError, Result};
 /// `smaller_is_better`, `larger_is_better`, `nominal_is_best`,
 /// `nominal_is_best_variance`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum SnKind {
     /// `−10·log10(mean(y²))`: the ideal value is zero.

@@ -32,6 +32,9 @@ pub struct RunReport {
     /// Runs that are one schedule shifted in time: they simulate the same
     /// shift (empty when there are none).
     pub same_schedule: Vec<SameSchedule>,
+    /// The design's noise conditions (absent without noise).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub noise_conditions: Vec<NoiseCondition>,
     /// Things the reader must know: failed runs, skipped analyses.
     pub warnings: Vec<String>,
 }
@@ -51,8 +54,43 @@ pub struct RunRecord {
     pub error: Option<String>,
     /// The design's indices in design order (`null` for a failed run).
     pub responses: Vec<Option<f64>>,
-    /// Every figure of the shift (`null` for a failed run).
+    /// Every figure of the shift (`null` for a failed run, and with noise,
+    /// where each noise condition has its own).
     pub figures: Option<Figures>,
+    /// With the design's noise: the run under each noise condition, in
+    /// draw order (absent without noise). `responses` are then their means.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub noise: Vec<NoiseRun>,
+    /// With the design's noise: each index's S/N ratio over the noise
+    /// conditions, dB, by its goal (`null` when a condition failed or the
+    /// ratio is undefined; absent without noise).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub sn: Vec<Option<f64>>,
+}
+
+/// One run under one noise condition.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct NoiseRun {
+    /// 1-based noise condition.
+    pub condition: usize,
+    /// The simulator's error, when it failed.
+    pub error: Option<String>,
+    /// The design's indices in design order.
+    pub responses: Vec<Option<f64>>,
+    /// Every figure of the shift (`null` when it failed).
+    pub figures: Option<Figures>,
+}
+
+/// One drawn noise condition of a design.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct NoiseCondition {
+    /// 1-based condition.
+    pub condition: usize,
+    /// The draw of every noise factor, in the design's order: an offset of
+    /// a condition value, a factor on a scale.
+    pub draws: Vec<f64>,
+    /// The operating condition it runs at.
+    pub operating: hmcvt_sim::OperatingCondition,
 }
 
 /// Whether a simulation finished.
@@ -180,6 +218,10 @@ pub struct PredictedSimulated {
     /// confidence interval at the balanced levels (`IndexReport.prediction`;
     /// r = 1): confirmed or not, with warnings. `null` if the run failed.
     pub verdict: Option<crate::contract::taguchi::VerdictRef>,
+    /// With noise: the confirmation run's value under each noise condition
+    /// (`simulated` is their mean; absent without noise).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub replicates: Vec<Option<f64>>,
 }
 
 /// This model's figures beside the study's.

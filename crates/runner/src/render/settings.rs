@@ -19,7 +19,12 @@ pub fn header_lines(a: &AnalyzeReport) -> Vec<String> {
         .iter()
         .map(|i| format!("{}={}", i.name, i.weight))
         .collect();
-    vec![
+    let sn: Vec<String> = a
+        .indices
+        .iter()
+        .filter_map(|i| i.replicated.as_ref().map(|r| format!("{} {}", i.name, r.sn)))
+        .collect();
+    let mut lines = vec![
         format!(
             "{} — {} runs; K {}; reduced schemes: {}",
             a.array.name,
@@ -52,5 +57,12 @@ pub fn header_lines(a: &AnalyzeReport) -> Vec<String> {
             },
             weights.join(", ")
         ),
-    ]
+    ];
+    if !sn.is_empty() {
+        lines.push(format!(
+            "S/N ratios (of each replicated index, by its goal unless analyze --sn sets it): {}",
+            sn.join(", ")
+        ));
+    }
+    lines
 }

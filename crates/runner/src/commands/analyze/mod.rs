@@ -9,6 +9,7 @@ mod taguchi_args;
 
 pub(crate) use analysis::{run, run_from};
 pub(crate) use request::{Request, Sources};
+pub(crate) use taguchi_args::Replicated;
 
 use args::{AnalyzeArgs, AnalyzeFormat};
 

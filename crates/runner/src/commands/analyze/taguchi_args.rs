@@ -20,7 +20,7 @@ pub struct Replicated {
 /// A replicate table: `table[run]` holds that run's replicates.
 type Table = Vec<Vec<f64>>;
 
-/// The S/N formula that goes with a goal.
+/// The S/N formula that goes with a goal (what `--sn` overrides).
 fn sn_of(goal: Goal) -> SnKind {
     match goal {
         Goal::SmallerIsBetter => SnKind::SmallerIsBetter,

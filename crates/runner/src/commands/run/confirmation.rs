@@ -6,7 +6,8 @@ use hmcvt_doe::predict::Domain;
 use hmcvt_sim::Outcome;
 
 use super::figures::{commands, figures, quantity};
-use super::parallel::simulate_all;
+use super::noise::simulate;
+use crate::contract::run::NoiseCondition;
 use crate::commands::analyze::{Request, taguchi};
 use crate::contract::analyze::AnalyzeReport;
 use crate::contract::run::{Confirmation, PredictedSimulated, RunRecord};
@@ -32,6 +33,7 @@ fn domain(q: Quantity) -> Domain {
 
 pub(super) fn confirm(
     loaded: &Loaded,
+    conditions: &[(NoiseCondition, Loaded)],
     a: &AnalyzeReport,
     records: &[RunRecord],
     options: &hmcvt_sim::SimOptions,
@@ -40,9 +42,13 @@ pub(super) fn confirm(
     let d = &loaded.design;
     let levels: Vec<usize> = a.balance.choices.iter().map(|c| c.level).collect();
     let plan = loaded.plan_at(records.len() + 1, &levels)?;
-    let outcome = simulate_all(loaded, std::slice::from_ref(&plan), options, 1)?
-        .pop()
-        .unwrap_or_else(|| Err("no outcome".into()));
+    // One outcome per noise condition (one without noise).
+    let mut outcomes: Vec<Result<Outcome, String>> =
+        simulate(loaded, conditions, std::slice::from_ref(&plan), options, 1)?
+            .into_iter()
+            .map(|mut row| row.pop().unwrap_or_else(|| Err("no outcome".into())))
+            .collect();
+    let noisy = !conditions.is_empty();
     let indices = d
         .indices
         .iter()
@@ -72,18 +78,24 @@ pub(super) fn confirm(
                         }
                     }
                 });
-            let simulated = outcome
+            let values: Vec<Option<f64>> = outcomes
+                .iter()
+                .map(|o| o.as_ref().ok().and_then(|o| quantity(o, spec.quantity)))
+                .collect();
+            let observed: Option<Vec<f64>> = values.iter().copied().collect();
+            let simulated = observed
                 .as_ref()
-                .ok()
-                .and_then(|o| quantity(o, spec.quantity));
-            let verdict = simulated
-                .and_then(|y| taguchi::verdict(req, i, &levels, &[y], domain(spec.quantity)).ok());
+                .map(|v| v.iter().sum::<f64>() / v.len() as f64);
+            let verdict = observed.and_then(|y| {
+                taguchi::verdict(req, i, &levels, &y, domain(spec.quantity)).ok()
+            });
             PredictedSimulated {
                 name: spec.name.clone(),
                 predicted,
                 simulated,
                 best_of_runs,
                 verdict,
+                replicates: if noisy { values } else { Vec::new() },
             }
         })
         .collect();
@@ -92,8 +104,24 @@ pub(super) fn confirm(
         sequence: a.sequence.notation.clone(),
         commands: commands(&plan),
         indices,
-        error: outcome.as_ref().err().cloned(),
-        figures: outcome.as_ref().ok().map(figures),
+        error: outcomes
+            .iter()
+            .enumerate()
+            .find_map(|(k, o)| o.as_ref().err().map(|e| (k, e)))
+            .map(|(k, e)| {
+                if noisy {
+                    format!("under noise condition {}: {e}", k + 1)
+                } else {
+                    e.clone()
+                }
+            }),
+        // With noise each condition has its own figures: none stands for all.
+        figures: if noisy {
+            None
+        } else {
+            outcomes[0].as_ref().ok().map(figures)
+        },
     };
-    Ok((c, outcome))
+    // The plot shows the design's own confirmation run, or noise condition 1's.
+    Ok((c, outcomes.swap_remove(0)))
 }

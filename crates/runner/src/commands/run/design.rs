@@ -6,7 +6,8 @@ use hmcvt_sim::Outcome;
 
 use super::confirmation::confirm;
 use super::figures::{commands, figures, quantity};
-use super::parallel::{options_of, simulate_all};
+use super::noise;
+use super::parallel::options_of;
 use super::ranking::rank;
 use super::side_by_side;
 use crate::commands::analyze::{self, Request};
@@ -52,41 +53,33 @@ pub struct DesignRun {
 pub fn run_design(loaded: &Loaded, cfg: &RunConfig) -> anyhow::Result<DesignRun> {
     let d = &loaded.design;
     let options = options_of(loaded, cfg.trace_rate_hz);
-    let outcomes = simulate_all(loaded, &loaded.runs, &options, cfg.jobs)?;
+    let conditions = noise::conditions(loaded);
+    let mut by_condition = noise::simulate(loaded, &conditions, &loaded.runs, &options, cfg.jobs)?;
     let mut warnings = Vec::new();
-    let records: Vec<RunRecord> = loaded
-        .runs
-        .iter()
-        .zip(&outcomes)
-        .map(|(plan, o)| {
-            let (status, error, responses, figs) = match o {
-                Ok(o) => (
-                    RunStatus::Ok,
-                    None,
-                    d.indices
-                        .iter()
-                        .map(|ix| quantity(o, ix.quantity))
-                        .collect(),
-                    Some(figures(o)),
-                ),
-                Err(e) => (
-                    RunStatus::Failed,
-                    Some(e.clone()),
-                    vec![None; d.indices.len()],
-                    None,
-                ),
-            };
-            RunRecord {
-                run: plan.run,
-                levels: plan.levels.clone(),
-                commands: commands(plan),
-                status,
-                error,
-                responses,
-                figures: figs,
-            }
-        })
-        .collect();
+    let records: Vec<RunRecord> = if conditions.is_empty() {
+        loaded
+            .runs
+            .iter()
+            .zip(&by_condition[0])
+            .map(|(plan, o)| record(loaded, plan, o))
+            .collect()
+    } else {
+        loaded
+            .runs
+            .iter()
+            .enumerate()
+            .map(|(k, plan)| {
+                let per: Vec<_> = by_condition.iter().map(|row| &row[k]).collect();
+                noise::record(plan, &d.indices, &per, commands(plan))
+            })
+            .collect()
+    };
+    if !conditions.is_empty() {
+        warnings.extend(noise::sn_mismatch(&d.indices));
+        warnings.extend(noise::unreached(&records, &d.indices));
+    }
+    // The traces and plots show the design's own runs, or noise condition 1's.
+    let outcomes = by_condition.swap_remove(0);
     let same_schedule = crate::input::design::same_schedules(&loaded.runs);
     warnings.extend(same_schedule.iter().map(|g| g.warning()));
     if let Some(w) = failed_runs(loaded, &records, cfg.missing) {
@@ -115,7 +108,7 @@ pub fn run_design(loaded: &Loaded, cfg: &RunConfig) -> anyhow::Result<DesignRun>
                     values: a.indices.iter().map(|ix| ix.responses.clone()).collect(),
                 },
             );
-            let (c, o) = confirm(loaded, a, &records, &options, &req)?;
+            let (c, o) = confirm(loaded, &conditions, a, &records, &options, &req)?;
             (Some(c), Some(o))
         }
         None => (None, None),
@@ -137,6 +130,7 @@ pub fn run_design(loaded: &Loaded, cfg: &RunConfig) -> anyhow::Result<DesignRun>
         confirmation,
         published,
         same_schedule,
+        noise_conditions: conditions.iter().map(|(c, _)| c.clone()).collect(),
         warnings,
     };
     Ok(DesignRun {
@@ -144,6 +138,39 @@ pub fn run_design(loaded: &Loaded, cfg: &RunConfig) -> anyhow::Result<DesignRun>
         outcomes,
         confirmation: confirmation_outcome,
     })
+}
+
+/// The record of a run simulated once.
+fn record(loaded: &Loaded, plan: &crate::input::design::RunPlan, o: &Result<Outcome, String>) -> RunRecord {
+    let d = &loaded.design;
+    let (status, error, responses, figs) = match o {
+        Ok(o) => (
+            RunStatus::Ok,
+            None,
+            d.indices
+                .iter()
+                .map(|ix| quantity(o, ix.quantity))
+                .collect(),
+            Some(figures(o)),
+        ),
+        Err(e) => (
+            RunStatus::Failed,
+            Some(e.clone()),
+            vec![None; d.indices.len()],
+            None,
+        ),
+    };
+    RunRecord {
+        run: plan.run,
+        levels: plan.levels.clone(),
+        commands: commands(plan),
+        status,
+        error,
+        responses,
+        figures: figs,
+        noise: Vec::new(),
+        sn: Vec::new(),
+    }
 }
 
 fn analyse(
@@ -198,13 +225,31 @@ fn analyse(
         }
         values.push(known);
     }
-    let req = request(
+    let mut req = request(
         loaded,
         Responses {
             names: d.indices.iter().map(|i| i.name.clone()).collect(),
             values,
         },
     );
+    if d.noise.is_some() {
+        // The replicates: each run under every noise condition; the index's
+        // values are their per-run means.
+        req.replicates = Vec::with_capacity(d.indices.len());
+        for (i, ix) in d.indices.iter().enumerate() {
+            let Some(table) = noise::tables(records, i, missing) else {
+                return Ok(None);
+            };
+            req.responses.values[i] = table
+                .iter()
+                .map(|v| v.iter().sum::<f64>() / v.len() as f64)
+                .collect();
+            req.replicates.push(Some(analyze::Replicated {
+                sn: ix.sn_kind(),
+                values: table,
+            }));
+        }
+    }
     analyze::run(&req)
         .map(Some)
         .map_err(|e| input(format!("{}: {e}", loaded.origin)))

@@ -22,6 +22,7 @@ pub mod args;
 pub(crate) mod confirmation;
 pub mod continuous;
 mod design;
+pub(crate) mod noise;
 pub(crate) mod figures;
 pub mod parallel;
 pub(crate) mod plots;

@@ -5,7 +5,7 @@ use super::design::DesignRun;
 use crate::input::design::Loaded;
 use crate::render::html::run::{Plot, Plots};
 use crate::render::svg::{effects_svg, shift_svg};
-use crate::render::svg_taguchi::interactions_svg;
+use crate::render::svg_taguchi::{interactions_svg, sn_effects_svg};
 
 /// The plots of a design (`<name>-effects.svg`, `<name>-confirmation.svg`,
 /// `<name>-run-NN.svg` of an explicit-run design) and the files they are
@@ -26,10 +26,16 @@ pub(crate) fn plots_and_files(
         if let Some(svg) = interactions_svg(&loaded.design.title, a)? {
             files.push((format!("{name}-interactions.svg"), svg));
         }
+        if let Some(svg) = sn_effects_svg(&loaded.design.title, a)? {
+            files.push((format!("{name}-sn-effects.svg"), svg));
+        }
     }
     if let (Some(c), Some(Ok(o))) = (&r.confirmation, &run.confirmation) {
         let commands = c.schedule();
-        let title = format!("{name}: confirmation run {}", c.levels);
+        let title = match &loaded.design.noise {
+            None => format!("{name}: confirmation run {}", c.levels),
+            Some(_) => format!("{name}: confirmation run {} under noise condition 1", c.levels),
+        };
         if let Some(svg) = shift_svg(&title, o, &commands, span)? {
             let file = format!("{name}-confirmation.svg");
             files.push((file.clone(), svg.clone()));

@@ -188,6 +188,24 @@ pub struct IndexSpec {
     /// Weight in the comprehensive balance.
     #[serde(default = "one")]
     pub weight: f64,
+    /// With `noise`: the S/N ratio over the noise conditions. Default: the
+    /// goal's (`smaller_is_better`, `larger_is_better`, `nominal_is_best`);
+    /// `nominal_is_best_variance` (−10·log10 s²) for a nominal target of 0
+    /// or values of both signs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sn: Option<hmcvt_doe::SnKind>,
+}
+
+impl IndexSpec {
+    /// The S/N formula of this index: its own, or its goal's.
+    pub fn sn_kind(&self) -> hmcvt_doe::SnKind {
+        use hmcvt_doe::{Goal, SnKind};
+        self.sn.unwrap_or(match self.goal {
+            Goal::SmallerIsBetter => SnKind::SmallerIsBetter,
+            Goal::LargerIsBetter => SnKind::LargerIsBetter,
+            Goal::NominalIsBest { .. } => SnKind::NominalIsBest,
+        })
+    }
 }
 
 fn one() -> f64 {

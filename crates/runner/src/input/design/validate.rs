@@ -296,6 +296,13 @@ fn check_noise(
 ) -> anyhow::Result<()> {
     use crate::input::noise;
     let Some(n) = &design.noise else {
+        if let Some(i) = design.indices.iter().position(|ix| ix.sn.is_some()) {
+            return Err(bad(
+                origin,
+                &format!("indices[{i}].sn"),
+                "an S/N ratio needs replicates: declare \"noise\" (the model is deterministic, so runs without noise do not vary)".into(),
+            ));
+        }
         return Ok(());
     };
     let bad = |place: &str, msg: String| bad(origin, place, msg);

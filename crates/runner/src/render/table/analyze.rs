@@ -33,6 +33,11 @@ pub fn render(report: &AnalyzeReport, st: Style) -> String {
         out.push_str(end);
     }
     out.push('\n');
+    let per_run = super::taguchi::per_run_table(report, d, st);
+    if !per_run.is_empty() {
+        out.push_str(&per_run);
+        out.push('\n');
+    }
     for ix in &report.indices {
         out.push_str(&index_table(report, ix, d, st));
         out.push_str(&super::taguchi::index_extras(report, ix, d, st));

@@ -10,6 +10,7 @@ pub mod continuous;
 pub mod indices;
 pub mod run;
 pub mod sweep;
+pub mod noise;
 pub mod taguchi;
 
 use comfy_table::{Table, presets};

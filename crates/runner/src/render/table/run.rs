@@ -66,6 +66,11 @@ pub fn render(r: &RunReport, st: Style) -> String {
         ),
     );
     out.push('\n');
+    let noise = super::noise::noise_table(r, st);
+    if !noise.is_empty() {
+        out.push_str(&noise);
+        out.push('\n');
+    }
     out.push_str(&runs_table(r, st));
     // On a terminal the warnings go to stderr (the command prints them); a
     // Markdown report is a document and keeps them.
@@ -141,6 +146,11 @@ pub fn render(r: &RunReport, st: Style) -> String {
              around Taguchi's prediction from the factors the ANOVA keeps (docs/taguchi.md)"
                 .into(),
         );
+        if let Some(n) = c.indices.first().map(|ix| ix.replicates.len()).filter(|&n| n > 0) {
+            notes.push(format!(
+                "with noise: Simulated is the mean over the {n} noise conditions, and the verdict takes the {n} values as replicates"
+            ));
+        }
         notes.extend(warnings);
         if let Some(e) = &c.error {
             notes.push(format!("the confirmation run failed: {e}"));

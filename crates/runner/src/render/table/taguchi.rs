@@ -76,6 +76,48 @@ pub fn index_extras(report: &AnalyzeReport, ix: &IndexReport, d: usize, st: Styl
     out
 }
 
+/// The per-run means and S/N ratios of the replicated indices (Minitab's
+/// worksheet columns MEAN1 and SNRA1), empty when no index is replicated.
+pub fn per_run_table(report: &AnalyzeReport, d: usize, st: Style) -> String {
+    let reps: Vec<(&IndexReport, &crate::contract::taguchi::ReplicatedRef)> = report
+        .indices
+        .iter()
+        .filter_map(|ix| ix.replicated.as_ref().map(|r| (ix, r)))
+        .collect();
+    let Some((_, first)) = reps.first() else {
+        return String::new();
+    };
+    let mut header = vec!["Run".to_string()];
+    for (ix, _) in &reps {
+        header.push(format!("mean {}", ix.name));
+        header.push(format!("S/N {}", ix.name));
+    }
+    let mut table = st.table(header);
+    for run in 0..first.sn_ratios.len() {
+        let mut cells = vec![Cell::new(run + 1)];
+        for (ix, r) in &reps {
+            cells.push(ix.responses.get(run).map_or(Cell::new("—"), |&m| num(m, d)));
+            cells.push(r.sn_ratios.get(run).map_or(Cell::new("—"), |&x| num(x, 2)));
+        }
+        table.add_row(cells);
+    }
+    let n: Vec<usize> = reps
+        .iter()
+        .flat_map(|(_, r)| r.replicates.iter().map(Vec::len))
+        .collect();
+    let n = match (n.iter().min(), n.iter().max()) {
+        (Some(a), Some(b)) if a == b => a.to_string(),
+        (Some(a), Some(b)) => format!("{a} to {b}"),
+        _ => "0".into(),
+    };
+    format!(
+        "{}{table}\n",
+        st.heading(&format!(
+            "Per-run means and S/N ratios (dB) of {n} replicates per run"
+        ))
+    )
+}
+
 /// `prediction at A3B3C2: 12.3456 ± 2.3456 (95 % CI, …)`.
 fn prediction_line(report: &AnalyzeReport, p: &PredictionRef, d: usize) -> String {
     let levels = report.balance.notation.clone();
