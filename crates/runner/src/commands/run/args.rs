@@ -4,7 +4,6 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
-use super::design::Missing;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum RunFormat {
@@ -43,4 +42,14 @@ pub struct RunArgs {
     /// calibrated one, `designs/hmcvt-calibrated.json`).
     #[arg(long)]
     pub transmission: Option<PathBuf>,
+}
+
+/// What to do with a failed run of an orthogonal array (`--missing`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Missing {
+    /// A failed run leaves the array unanalysed.
+    #[default]
+    Skip,
+    /// Substitute the mean of the successful runs for a failed run.
+    Mean,
 }

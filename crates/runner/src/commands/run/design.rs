@@ -4,6 +4,7 @@
 use hmcvt_doe::{Goal, RangeOptions, Reduction};
 use hmcvt_sim::Outcome;
 
+pub use super::args::Missing;
 use super::confirmation::confirm;
 use super::figures::{commands, figures, quantity};
 use super::noise;
@@ -17,16 +18,6 @@ use crate::contract::run::{RunRecord, RunReport, RunStatus};
 use crate::error::input;
 use crate::input::design::Loaded;
 use crate::input::responses::Responses;
-
-/// What to do with a failed run of an orthogonal array (`--missing`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum Missing {
-    /// A failed run leaves the array unanalysed.
-    #[default]
-    Skip,
-    /// Substitute the mean of the successful runs for a failed run.
-    Mean,
-}
 
 /// How to run a design.
 #[derive(Debug, Clone, Copy, PartialEq)]

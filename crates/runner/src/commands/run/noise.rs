@@ -9,7 +9,7 @@ use hmcvt_sim::{Outcome, SimOptions};
 
 use super::figures::{figures, quantity};
 use super::parallel::simulate_all;
-use super::design::Missing;
+use super::args::Missing;
 use crate::commands::noise::{Point, draws};
 use crate::contract::run::{NoiseCondition, NoiseRun, RunRecord, RunStatus};
 use crate::input::design::{IndexSpec, Loaded, RunPlan};

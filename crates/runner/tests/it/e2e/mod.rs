@@ -13,6 +13,7 @@ mod docs;
 mod errors;
 mod hostile;
 mod indices;
+mod noise;
 mod reproduce;
 mod run;
 mod simulate;
