@@ -143,6 +143,9 @@ pub struct Prediction {
     pub no_interval: Option<String>,
     /// Remarks, e.g. a pooled factor brought back by its interaction.
     pub notes: Vec<String>,
+    /// The 1-based run of the array at the predicted levels (the first, if
+    /// several), `None` when no run has them.
+    pub run: Option<usize>,
 }
 
 impl Prediction {
@@ -353,6 +356,15 @@ pub fn predict(
     let df_terms: usize = terms.iter().map(|t| t.df).sum();
     let n_eff = n as f64 / (1 + df_terms) as f64;
     let (error, no_interval) = scale(anova, options)?;
+    let run = array
+        .rows()
+        .position(|row| {
+            factors
+                .iter()
+                .zip(levels)
+                .all(|(c, &l)| row.get(c.index).is_some_and(|&x| usize::from(x) + 1 == l))
+        })
+        .map(|i| i + 1);
     Ok(Prediction {
         mean,
         grand_mean,
@@ -364,6 +376,7 @@ pub fn predict(
         error,
         no_interval,
         notes,
+        run,
     })
 }
 
@@ -537,6 +550,18 @@ pub enum Flag {
         /// The bound it crosses.
         max: f64,
     },
+    /// The recommended levels are a run of the array: the confirmation
+    /// repeats that run. When it is the best run, no `WorseThanBestRun`
+    /// flag is raised (the levels are the best run; a difference between
+    /// them is the model's error or the replicates' spread, not the levels').
+    RecommendedIsRun {
+        /// 1-based run.
+        run: usize,
+        /// Its response.
+        response: f64,
+        /// Whether it is the best run of the array.
+        best: bool,
+    },
     /// The recommended levels do worse than the best run of the array.
     WorseThanBestRun {
         /// Predicted or observed.
@@ -590,6 +615,23 @@ impl Flag {
                 subject.as_str(),
                 short(value),
                 short(max)
+            ),
+            Flag::RecommendedIsRun {
+                run,
+                response,
+                best: true,
+            } => format!(
+                "the recommended levels are run {run} of the array, its best run ({}): the \
+                 confirmation repeats it",
+                short(response)
+            ),
+            Flag::RecommendedIsRun {
+                run,
+                response,
+                best: false,
+            } => format!(
+                "the recommended levels are run {run} of the array ({})",
+                short(response)
             ),
             Flag::WorseThanBestRun {
                 subject,
@@ -738,6 +780,28 @@ pub fn confirm(
     if let Some(goal) = check.goal
         && let Some((run, best)) = best_run(goal, check.runs)
     {
+        // The levels of run N are as good as run N: only a better run counts.
+        let own = prediction
+            .run
+            .and_then(|n| check.runs.get(n - 1).map(|&y| (n, y)));
+        if let Some((n, y)) = own {
+            let is_best = goal.badness(y) <= goal.badness(best);
+            flags.push(Flag::RecommendedIsRun {
+                run: n,
+                response: y,
+                best: is_best,
+            });
+            if is_best {
+                return Ok(Confirmation {
+                    predicted: prediction.mean,
+                    observed: mean,
+                    replicates: r,
+                    interval,
+                    verdict,
+                    flags,
+                });
+            }
+        }
         for (subject, value) in [
             (Subject::Predicted, prediction.mean),
             (Subject::Observed, mean),

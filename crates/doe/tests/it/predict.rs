@@ -350,3 +350,56 @@ fn confirmation_errors() {
         "the nominal-is-best target is not finite"
     );
 }
+
+#[test]
+fn recommended_levels_that_are_a_run_of_the_array_are_named_and_compared_with_the_others() {
+    let check = ConfirmationCheck {
+        goal: Some(Goal::SmallerIsBetter),
+        runs: &TABLE3_I,
+        domain: Domain::NON_NEGATIVE,
+    };
+    // A2 B3 C1 is run 6, the best run (4.91): its confirmation repeats it,
+    // so an observation above 4.91 is the spread, not worse levels.
+    let p = prediction(
+        &table3_columns(),
+        &TABLE3_I,
+        Pooling::BelowErrorMeanSquare,
+        &[2, 3, 1],
+    );
+    assert_eq!(p.run, Some(6));
+    let c = confirm(&p, &[6.0], &check).unwrap();
+    assert_eq!(
+        c.flags,
+        vec![Flag::RecommendedIsRun {
+            run: 6,
+            response: 4.91,
+            best: true
+        }]
+    );
+    assert_eq!(
+        c.flags[0].message(),
+        "the recommended levels are run 6 of the array, its best run (4.91): the confirmation repeats it"
+    );
+    // A3 B3 C2 is run 9 (8.64): named, and still worse than run 6.
+    let p = prediction(
+        &table3_columns(),
+        &TABLE3_I,
+        Pooling::BelowErrorMeanSquare,
+        &[3, 3, 2],
+    );
+    assert_eq!(p.run, Some(9));
+    let c = confirm(&p, &[8.64], &check).unwrap();
+    let messages: Vec<String> = c.flags.iter().map(Flag::message).collect();
+    assert_eq!(messages[0], "the recommended levels are run 9 of the array (8.64)");
+    assert!(
+        c.flags.contains(&Flag::WorseThanBestRun {
+            subject: Subject::Observed,
+            value: 8.64,
+            run: 6,
+            best: 4.91,
+        }),
+        "{messages:?}"
+    );
+    // Levels of no run: no such flag (A3 B3 C1 is not a run of L9).
+    assert_eq!(worked().run, None);
+}

@@ -138,7 +138,7 @@ fn show(name: &str, format: ArrayFormat) -> anyhow::Result<String> {
             serde_json::to_string_pretty(&v)? + "\n"
         }
         ArrayFormat::Csv => {
-            let mut w = csv::Writer::from_writer(Vec::new());
+            let mut w = crate::render::export::writer();
             let mut header = vec!["run".to_string()];
             header.extend((1..=a.columns()).map(|c| c.to_string()));
             w.write_record(&header)?;

@@ -47,7 +47,7 @@ pub fn sheet(l: &design::Loaded) -> anyhow::Result<String> {
         .first()
         .map(|r| r.commands.iter().map(|(c, _)| c.clone()).collect())
         .unwrap_or_default();
-    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut w = crate::render::export::writer();
     let mut header = vec!["run".to_string()];
     header.extend(d.factors.iter().map(|f| format!("{} level", f.label)));
     for c in &clutches {

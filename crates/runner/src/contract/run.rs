@@ -33,7 +33,7 @@ pub struct RunReport {
     /// shift (empty when there are none).
     pub same_schedule: Vec<SameSchedule>,
     /// The design's noise conditions (absent without noise).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub noise_conditions: Vec<NoiseCondition>,
     /// Things the reader must know: failed runs, skipped analyses.
     pub warnings: Vec<String>,
@@ -59,12 +59,12 @@ pub struct RunRecord {
     pub figures: Option<Figures>,
     /// With the design's noise: the run under each noise condition, in
     /// draw order (absent without noise). `responses` are then their means.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub noise: Vec<NoiseRun>,
     /// With the design's noise: each index's S/N ratio over the noise
     /// conditions, dB, by its goal (`null` when a condition failed or the
     /// ratio is undefined; absent without noise).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub sn: Vec<Option<f64>>,
 }
 
@@ -220,7 +220,7 @@ pub struct PredictedSimulated {
     pub verdict: Option<crate::contract::taguchi::VerdictRef>,
     /// With noise: the confirmation run's value under each noise condition
     /// (`simulated` is their mean; absent without noise).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub replicates: Vec<Option<f64>>,
 }
 

@@ -1,4 +1,5 @@
-//! A simulated trace as CSV (the columns `hmcvt indices` reads).
+//! A simulated trace as CSV (the columns `hmcvt indices` reads), with the
+//! CRLF line ends of RFC 4180 like every CSV the tool writes.
 
 use hmcvt_sim::Trace;
 
@@ -15,7 +16,7 @@ pub fn trace_csv(trace: &Trace) -> String {
     for c in &trace.compliance_names {
         s.push_str(&format!(",{c}_twist_rad,{c}_torque_nm"));
     }
-    s.push('\n');
+    s.push_str("\r\n");
     for r in &trace.rows {
         s.push_str(&format!(
             "{:.4},{:.3},{:.3},{:.3},{:.3},{:.3},{:.5},{:.3}",
@@ -43,7 +44,7 @@ pub fn trace_csv(trace: &Trace) -> String {
                 r.compliance_torque_nm.get(k).copied().unwrap_or(f64::NAN)
             ));
         }
-        s.push('\n');
+        s.push_str("\r\n");
     }
     s
 }

@@ -1,4 +1,5 @@
-//! CSV exports of the report tables (RFC 4180, one header row whose cells
+//! CSV exports of the report tables (RFC 4180 with CRLF line ends, like
+//! every CSV the tool writes: [`writer`]; one header row whose cells
 //! carry the units): the runs of `hmcvt run --format csv` and the response
 //! tables of `hmcvt analyze --format csv` (docs/commands.md). Numbers are
 //! written unrounded (Rust's shortest exact form); an absent value is an
@@ -7,10 +8,15 @@
 use crate::contract::analyze::AnalyzeReport;
 use crate::contract::run::{RunReport, RunStatus};
 
-fn csv_of(rows: Vec<Vec<String>>) -> anyhow::Result<String> {
-    let mut w = csv::WriterBuilder::new()
+/// The CSV writer of every export: RFC 4180, CRLF line ends.
+pub fn writer() -> csv::Writer<Vec<u8>> {
+    csv::WriterBuilder::new()
         .terminator(csv::Terminator::CRLF)
-        .from_writer(Vec::new());
+        .from_writer(Vec::new())
+}
+
+fn csv_of(rows: Vec<Vec<String>>) -> anyhow::Result<String> {
+    let mut w = writer();
     for r in rows {
         w.write_record(&r)?;
     }

@@ -11,6 +11,7 @@ mod console;
 mod design;
 mod docs;
 mod errors;
+mod exports;
 mod hostile;
 mod indices;
 mod noise;

@@ -241,6 +241,14 @@ fn analyze_takes_columns_interactions_replicates_and_a_confirmation() {
     assert!((ix["responses"][0].as_f64().unwrap() - 10.0).abs() < 1e-12);
     assert_eq!(ix["confirmation"]["verdict"], "confirmed");
     assert_eq!(ix["prediction"]["n_eff"], 1.6);
+    // The balanced levels A1B1C2 are run 2, the best run: the confirmation
+    // repeats it, so nothing says they do worse than it.
+    assert_eq!(
+        ix["confirmation"]["warnings"],
+        serde_json::json!([
+            "the recommended levels are run 2 of the array, its best run (7.85667): the confirmation repeats it"
+        ])
+    );
     // Far from the prediction: not confirmed.
     let mut far = args;
     far[14] = "I=10.3,10.1";
