@@ -97,6 +97,7 @@ pub const NO_ERROR_NOTE: &str = "no error degrees of freedom: every column holds
 /// Which factors are pooled into the error term. See the
 /// [module documentation](self) for the exact rules.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schemars", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Pooling {
     /// No pooling: the error is the blank columns plus the unassigned residual.

@@ -96,6 +96,9 @@ pub struct OptionsRef {
     /// Who set the weights: `command_line` (`--weights`), `design`, or
     /// `default` (equal weights).
     pub weights_from: SettingSource,
+    /// Who set the pooling rule: `command_line` (`--pooling`), `design`
+    /// (its `pooling`), or `default` (none).
+    pub pooling_from: SettingSource,
 }
 
 /// Who set a setting of the analysis, so that no default is hidden.

@@ -57,6 +57,22 @@ pub fn header_lines(a: &AnalyzeReport) -> Vec<String> {
             },
             weights.join(", ")
         ),
+        format!(
+            "ANOVA pooling ({}): {}",
+            match a.options.pooling_from {
+                SettingSource::CommandLine => "--pooling",
+                SettingSource::Design => "from the design",
+                SettingSource::Default =>
+                    "the default, none; \"pooling\" in a design or --pooling sets it",
+            },
+            match a.options.pooling.as_str() {
+                "below_error_mean_square" =>
+                    "below_error_mean_square, a factor whose mean square is below the error's joins the error (Taguchi's rule)",
+                "smallest_until_half" =>
+                    "smallest_until_half, the smallest factors join the error while it has at most half the degrees of freedom (Roy's rule)",
+                _ => "none, the error is the blank and unassigned columns",
+            }
+        ),
     ];
     if !sn.is_empty() {
         lines.push(format!(

@@ -175,6 +175,7 @@ pub fn run_from(req: &Request, origin: Option<&str>) -> anyhow::Result<AnalyzeRe
             pooling: req.pooling.as_str().into(),
             goals_from: req.sources.goals,
             weights_from: req.sources.weights,
+            pooling_from: req.sources.pooling,
         },
         indices,
         balance: BalanceReport {

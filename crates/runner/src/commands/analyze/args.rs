@@ -22,6 +22,17 @@ pub enum PoolingArg {
     SmallestHalf,
 }
 
+impl PoolingArg {
+    /// The library's rule.
+    pub fn pooling(self) -> hmcvt_doe::Pooling {
+        match self {
+            PoolingArg::None => hmcvt_doe::Pooling::None,
+            PoolingArg::BelowErrorMs => hmcvt_doe::Pooling::BelowErrorMeanSquare,
+            PoolingArg::SmallestHalf => hmcvt_doe::Pooling::SmallestUntilHalf,
+        }
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct AnalyzeArgs {
     /// Orthogonal array by name, e.g. L9.
@@ -77,9 +88,9 @@ pub struct AnalyzeArgs {
     /// The reduced-scheme rule.
     #[arg(long, value_enum, default_value_t = ReductionArg::HalfOfLargest)]
     pub reduction: ReductionArg,
-    /// ANOVA pooling rule.
-    #[arg(long, value_enum, default_value_t = PoolingArg::None)]
-    pub pooling: PoolingArg,
+    /// ANOVA pooling rule (default: none; the report header says which).
+    #[arg(long, value_enum)]
+    pub pooling: Option<PoolingArg>,
     /// Published figures to compare with (JSON, see docs/published.md).
     #[arg(long)]
     pub published: Option<PathBuf>,

@@ -48,14 +48,24 @@ pub struct Sources {
     pub goals: SettingSource,
     /// The weights.
     pub weights: SettingSource,
+    /// The ANOVA pooling rule.
+    pub pooling: SettingSource,
 }
 
 impl Sources {
-    /// Both from a design file.
-    pub const DESIGN: Self = Self {
-        goals: SettingSource::Design,
-        weights: SettingSource::Design,
-    };
+    /// Goals and weights from a design file; its pooling rule from
+    /// `pooling` (`--pooling`), else the design, else the default.
+    pub fn design(design: Option<Pooling>, pooling: Option<Pooling>) -> Self {
+        Self {
+            goals: SettingSource::Design,
+            weights: SettingSource::Design,
+            pooling: match (pooling, design) {
+                (Some(_), _) => SettingSource::CommandLine,
+                (None, Some(_)) => SettingSource::Design,
+                (None, None) => SettingSource::Default,
+            },
+        }
+    }
 }
 
 impl Request {
@@ -135,11 +145,7 @@ impl Request {
                 "--reduction above-blank: needs a blank column (--blank)",
             ));
         }
-        let pooling = match args.pooling {
-            PoolingArg::None => Pooling::None,
-            PoolingArg::BelowErrorMs => Pooling::BelowErrorMeanSquare,
-            PoolingArg::SmallestHalf => Pooling::SmallestUntilHalf,
-        };
+        let pooling = args.pooling.map_or(Pooling::None, PoolingArg::pooling);
         let published = match &args.published {
             None => None,
             Some(p) => Some((published::read(p)?, p.display().to_string())),
@@ -157,6 +163,11 @@ impl Request {
                     SettingSource::CommandLine
                 },
                 weights: if args.weights.is_some() {
+                    SettingSource::CommandLine
+                } else {
+                    SettingSource::Default
+                },
+                pooling: if args.pooling.is_some() {
                     SettingSource::CommandLine
                 } else {
                     SettingSource::Default

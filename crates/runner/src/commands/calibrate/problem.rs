@@ -27,6 +27,7 @@ pub fn run_target(target: &Target, t: &Transmission) -> anyhow::Result<RunReport
         jobs: 1,
         trace_rate_hz: None,
         missing: Missing::Skip,
+        pooling: None,
     };
     Ok(run::run_design(&loaded, &cfg)?.report)
 }

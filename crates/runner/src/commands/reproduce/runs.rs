@@ -78,6 +78,7 @@ pub fn run_all(jobs: usize, progress: &dyn Fn(&str)) -> anyhow::Result<Vec<Done>
                     jobs,
                     trace_rate_hz: trace.then_some(output::TRACE_RATE_HZ),
                     missing: Missing::Skip,
+                    pooling: None,
                 };
                 run_design(loaded, &cfg)
             };

@@ -38,6 +38,10 @@ pub struct RunArgs {
     /// Treatment of failed runs of an orthogonal array.
     #[arg(long, value_enum, default_value_t = Missing::Skip)]
     pub missing: Missing,
+    /// ANOVA pooling rule, instead of the design's `pooling` (default:
+    /// none; the report header says which).
+    #[arg(long, value_enum)]
+    pub pooling: Option<crate::commands::analyze::args::PoolingArg>,
     /// Run on this transmission file instead of the design's (e.g. a
     /// calibrated one, `designs/hmcvt-calibrated.json`).
     #[arg(long)]

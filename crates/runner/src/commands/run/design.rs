@@ -28,6 +28,8 @@ pub struct RunConfig {
     pub trace_rate_hz: Option<f64>,
     /// Failed-run treatment.
     pub missing: Missing,
+    /// The ANOVA pooling rule, instead of the design's (`--pooling`).
+    pub pooling: Option<hmcvt_doe::Pooling>,
 }
 
 /// A design's report with the outcomes it was made from (for traces and plots).
@@ -88,16 +90,17 @@ pub fn run_design(loaded: &Loaded, cfg: &RunConfig) -> anyhow::Result<DesignRun>
         }
     }
 
-    let analysis = analyse(loaded, &records, cfg.missing, &mut warnings)?;
+    let analysis = analyse(loaded, &records, cfg, &mut warnings)?;
     let ranking = rank(loaded, &records);
     let (confirmation, confirmation_outcome) = match &analysis {
         Some(a) => {
-            let req = request(
+            let req = request_with(
                 loaded,
                 Responses {
                     names: a.indices.iter().map(|ix| ix.name.clone()).collect(),
                     values: a.indices.iter().map(|ix| ix.responses.clone()).collect(),
                 },
+                cfg.pooling,
             );
             let (c, o) = confirm(loaded, &conditions, a, &records, &options, &req)?;
             (Some(c), Some(o))
@@ -167,9 +170,10 @@ fn record(loaded: &Loaded, plan: &crate::input::design::RunPlan, o: &Result<Outc
 fn analyse(
     loaded: &Loaded,
     records: &[RunRecord],
-    missing: Missing,
+    cfg: &RunConfig,
     warnings: &mut Vec<String>,
 ) -> anyhow::Result<Option<AnalyzeReport>> {
+    let missing = cfg.missing;
     let d = &loaded.design;
     let failed = records
         .iter()
@@ -216,12 +220,13 @@ fn analyse(
         }
         values.push(known);
     }
-    let mut req = request(
+    let mut req = request_with(
         loaded,
         Responses {
             names: d.indices.iter().map(|i| i.name.clone()).collect(),
             values,
         },
+        cfg.pooling,
     );
     if d.noise.is_some() {
         // The replicates: each run under every noise condition; the index's
@@ -286,8 +291,13 @@ pub fn all_failed(r: &RunReport) -> bool {
 
 /// The analysis request of a design over `responses` (one column per design
 /// index): the design's array, columns, goals, weights and level times, K
-/// exact, the default reduction, no pooling.
+/// exact, the default reduction, the design's pooling rule (default none).
 pub fn request(loaded: &Loaded, responses: Responses) -> Request {
+    request_with(loaded, responses, None)
+}
+
+/// [`request`] with `pooling` instead of the design's rule, when given.
+fn request_with(loaded: &Loaded, responses: Responses, pooling: Option<hmcvt_doe::Pooling>) -> Request {
     let d = &loaded.design;
     Request {
         array: loaded.array.clone(),
@@ -295,14 +305,14 @@ pub fn request(loaded: &Loaded, responses: Responses) -> Request {
         responses,
         goals: d.indices.iter().map(|i| i.goal).collect(),
         weights: d.indices.iter().map(|i| i.weight).collect(),
-        sources: analyze::Sources::DESIGN,
+        sources: analyze::Sources::design(d.pooling, pooling),
         level_times: Some(d.factors.iter().map(|f| f.level_times_s.clone()).collect()),
         options: RangeOptions {
             goal: Goal::SmallerIsBetter,
             round_k: None,
             reduction: Reduction::HalfOfLargest,
         },
-        pooling: hmcvt_doe::Pooling::None,
+        pooling: pooling.or(d.pooling).unwrap_or_default(),
         published: None,
         interactions: loaded.interactions.clone(),
         replicates: Vec::new(),

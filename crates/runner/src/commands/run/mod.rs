@@ -68,6 +68,7 @@ pub fn command(args: &RunArgs) -> anyhow::Result<String> {
         trace_rate_hz: (args.trace.is_some() || args.html.is_some())
             .then_some(output::TRACE_RATE_HZ),
         missing: args.missing,
+        pooling: args.pooling.map(crate::commands::analyze::args::PoolingArg::pooling),
     };
     let done = run_design(&loaded, &cfg)?;
     if let Some(dir) = &args.trace {

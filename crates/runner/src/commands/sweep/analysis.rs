@@ -243,10 +243,10 @@ fn analysis(s: &Sweep, values: Vec<Vec<f64>>, sn: bool) -> anyhow::Result<Analyz
             .map(|i| if sn { Goal::LargerIsBetter } else { i.goal })
             .collect(),
         weights: d.indices.iter().map(|i| i.weight).collect(),
-        sources: crate::commands::analyze::Sources::DESIGN,
+        sources: crate::commands::analyze::Sources::design(d.pooling, None),
         level_times: Some(d.factors.iter().map(|f| f.level_times_s.clone()).collect()),
         options: range_options(),
-        pooling: hmcvt_doe::Pooling::None,
+        pooling: d.pooling.unwrap_or_default(),
         published: None,
         interactions: l.interactions.clone(),
         replicates: Vec::new(),

@@ -56,6 +56,14 @@ pub struct Design {
     pub first_command_s: Option<f64>,
     /// The indices analysed, in report order.
     pub indices: Vec<IndexSpec>,
+    /// The ANOVA pooling rule: `none` (the default: the error is the blank
+    /// and unassigned columns), `below_error_mean_square` (Taguchi's:
+    /// factors whose mean square is below the error's join it, from the
+    /// smallest) or `smallest_until_half` (Roy's). A saturated array (no
+    /// free column, like the study's L9s) gets a confidence interval only
+    /// with pooling (docs/taguchi.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pooling: Option<hmcvt_doe::Pooling>,
     /// Noise replicates (an outer array of drawn noise conditions, the
     /// sweep's noise factors): every run is simulated under each of them,
     /// and each index's response of a run is their mean, with an S/N ratio

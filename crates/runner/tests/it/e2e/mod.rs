@@ -15,6 +15,7 @@ mod exports;
 mod hostile;
 mod indices;
 mod noise;
+mod pooling;
 mod reproduce;
 mod run;
 mod simulate;
