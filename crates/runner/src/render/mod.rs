@@ -10,7 +10,6 @@ pub(crate) mod markdown;
 pub mod plot;
 pub(crate) mod settings;
 pub(crate) mod svg;
-pub(crate) mod svg_taguchi;
 pub(crate) mod table;
 pub(crate) mod units;
 

@@ -34,7 +34,7 @@ fn write_plots(
     dir: &std::path::Path,
     report: &crate::contract::analyze::AnalyzeReport,
 ) -> anyhow::Result<()> {
-    use crate::render::svg_taguchi::{interactions_svg, sn_effects_svg};
+    use crate::render::plot::taguchi::{interactions_svg, sn_effects_svg};
     let title = "hmcvt analyze";
     let files = [
         ("interactions.svg", interactions_svg(title, report)?),

@@ -5,7 +5,7 @@ use super::design::DesignRun;
 use crate::input::design::Loaded;
 use crate::render::html::run::{Plot, Plots};
 use crate::render::svg::{effects_svg, shift_svg};
-use crate::render::svg_taguchi::{interactions_svg, sn_effects_svg};
+use crate::render::plot::taguchi::{interactions_svg, sn_effects_svg};
 
 /// The plots of a design (`<name>-effects.svg`, `<name>-confirmation.svg`,
 /// `<name>-run-NN.svg` of an explicit-run design) and the files they are

@@ -16,10 +16,10 @@ pub fn write_traces(dir: &Path, loaded: &Loaded, done: &DesignRun) -> anyhow::Re
     if let Some(a) = &done.report.analysis {
         let svg = effects_svg(loaded, a)?;
         write_file(&dir.join("effects.svg"), svg.as_bytes())?;
-        if let Some(svg) = crate::render::svg_taguchi::interactions_svg(&loaded.design.title, a)? {
+        if let Some(svg) = crate::render::plot::taguchi::interactions_svg(&loaded.design.title, a)? {
             write_file(&dir.join("interactions.svg"), svg.as_bytes())?;
         }
-        if let Some(svg) = crate::render::svg_taguchi::sn_effects_svg(&loaded.design.title, a)? {
+        if let Some(svg) = crate::render::plot::taguchi::sn_effects_svg(&loaded.design.title, a)? {
             write_file(&dir.join("sn-effects.svg"), svg.as_bytes())?;
         }
     }

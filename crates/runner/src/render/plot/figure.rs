@@ -88,6 +88,15 @@ pub enum PlotError {
         /// The limit, [`MAX_ABS_VALUE`].
         max: f64,
     },
+    /// A point of a level axis ([`crate::render::plot::level_plot`]) whose
+    /// x is not a level's position 1, 2, …, `levels`.
+    #[error("{location}: x is not one of the levels 1 to {levels}")]
+    NotALevel {
+        /// Panel, series and point, with the offending x.
+        location: String,
+        /// The number of levels.
+        levels: usize,
+    },
     /// The canvas cannot hold the layout (zero size included).
     #[error(
         "canvas {width}x{height} px is too small for this plot (needs at least {min_width}x{min_height} px)"

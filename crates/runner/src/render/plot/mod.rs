@@ -8,6 +8,8 @@
 //!   panel, and optional vertical markers (for example the clutch command
 //!   times) — the layout of the study's Figures 11, 12, 15 and 16: shaft
 //!   speeds, output torque, impact.
+//! - [`level_plot`]: the same stacked panels over the levels of a factor
+//!   (ticks 1, 2, …, labelled, no fractional ticks): the interaction plot.
 //! - [`main_effects_plot`]: one panel per index in a grid, the level means K
 //!   of every factor as line-and-point segments side by side (Minitab's
 //!   main-effects layout), the grand mean as a dashed horizontal line.
@@ -71,6 +73,7 @@ mod decimate;
 mod effects;
 mod figure;
 pub(crate) mod style;
+pub(crate) mod taguchi;
 mod time;
 
 pub use decimate::decimate;
@@ -79,4 +82,4 @@ pub use figure::{
     DECIMATE_ABOVE, FactorEffect, MAX_ABS_VALUE, MAX_CANVAS, MainEffects, Marker, Panel, PlotError,
     Series,
 };
-pub use time::{time_plot, time_plot_with_markers};
+pub use time::{XAxis, level_plot, time_plot, time_plot_with_markers};

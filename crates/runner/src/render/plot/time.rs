@@ -4,10 +4,14 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 mod layout;
+mod levels;
+
+pub use levels::XAxis;
+use levels::level_range;
 
 use layout::{
     DESC_PX, LEGEND_PX, LEGEND_ROW, Layout, MARGIN, MARKER_PX, MARKER_ROW_H, PANEL_TITLE_PX,
-    RIGHT_PAD, SWATCH, SWATCH_GAP, TICK_PX, TITLE_PX, X_AREA, Y_AREA, marker_groups,
+    RIGHT_PAD, SWATCH, SWATCH_GAP, TICK_PX, TITLE_LINE_H, TITLE_PX, X_AREA, Y_AREA, marker_groups,
 };
 
 use super::axis::{Axis, padded_range};
@@ -28,6 +32,24 @@ pub fn time_plot(
     size: (u32, u32),
 ) -> Result<String, PlotError> {
     time_plot_with_markers(title, x_label, panels, &[], size)
+}
+
+/// Draws `panels` stacked on one shared axis of `levels` (the points of a
+/// series at x = 1, 2, …, each tick labelled with its level's name), as
+/// [`time_plot`] draws them otherwise.
+///
+/// # Errors
+///
+/// See [`time_plot_with_markers`]; also [`PlotError::NotALevel`] for a point
+/// whose x is not one of 1, 2, …, `levels.len()`.
+pub fn level_plot(
+    title: &str,
+    x_label: &str,
+    levels: &[String],
+    panels: &[Panel],
+    size: (u32, u32),
+) -> Result<String, PlotError> {
+    stacked_plot(title, x_label, panels, &[], size, XAxis::Levels(levels))
 }
 
 /// Draws `panels` stacked vertically on one shared x (time) axis, labelled
@@ -51,13 +73,29 @@ pub fn time_plot_with_markers(
     markers: &[Marker],
     size: (u32, u32),
 ) -> Result<String, PlotError> {
+    stacked_plot(title, x_label, panels, markers, size, XAxis::Continuous)
+}
+
+fn stacked_plot(
+    title: &str,
+    x_label: &str,
+    panels: &[Panel],
+    markers: &[Marker],
+    size: (u32, u32),
+    kind: XAxis<'_>,
+) -> Result<String, PlotError> {
     validate(panels, markers)?;
-    let x_values = panels
-        .iter()
-        .flat_map(|p| p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0)));
-    let (x_lo, x_hi) = padded_range(x_values, 0.0).ok_or_else(|| PlotError::Empty {
-        what: "no points".into(),
-    })?;
+    let (x_lo, x_hi) = match kind {
+        XAxis::Continuous => {
+            let x_values = panels
+                .iter()
+                .flat_map(|p| p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0)));
+            padded_range(x_values, 0.0).ok_or_else(|| PlotError::Empty {
+                what: "no points".into(),
+            })?
+        }
+        XAxis::Levels(levels) => level_range(panels, levels)?,
+    };
     let groups = marker_groups(markers, (x_lo, x_hi));
 
     let layout = Layout::new(title, panels, size, &groups, (x_lo, x_hi))?;
@@ -67,11 +105,11 @@ pub fn time_plot_with_markers(
         draw(
             &root,
             &layout,
-            title,
             x_label,
             panels,
             &groups,
             (x_lo, x_hi),
+            kind,
         )?;
         root.present().map_err(backend)?;
     }
@@ -122,23 +160,39 @@ type Root<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
 fn draw(
     root: &Root<'_>,
     layout: &Layout,
-    title: &str,
     x_label: &str,
     panels: &[Panel],
     groups: &[(f64, String)],
     (x_lo, x_hi): (f64, f64),
+    kind: XAxis<'_>,
 ) -> Result<(), PlotError> {
     let (w, _) = root.dim_in_pixel();
     root.fill(&WHITE).map_err(backend)?;
-    if !title.trim().is_empty() {
-        let style = bold(TITLE_PX)
-            .color(&INK)
-            .pos(Pos::new(HPos::Center, VPos::Top));
-        root.draw(&Text::new(clean(title), ((w / 2) as i32, 10), style))
+    let style = bold(TITLE_PX)
+        .color(&INK)
+        .pos(Pos::new(HPos::Center, VPos::Top));
+    // A long title wraps (the layout made room) instead of running off both
+    // sides of the canvas.
+    for (k, line) in layout.title_lines.iter().enumerate() {
+        let y = 10 + (k as u32 * TITLE_LINE_H) as i32;
+        root.draw(&Text::new(line.clone(), ((w / 2) as i32, y), style.clone()))
             .map_err(backend)?;
     }
-    let x_ticks = (layout.panel_w.saturating_sub(Y_AREA + RIGHT_PAD) / 90).clamp(3, 12);
-    let x_axis = Axis::nice(x_lo, x_hi, x_ticks as usize);
+    let x_axis = match kind {
+        XAxis::Continuous => {
+            let x_ticks = (layout.panel_w.saturating_sub(Y_AREA + RIGHT_PAD) / 90).clamp(3, 12);
+            Axis::nice(x_lo, x_hi, x_ticks as usize)
+        }
+        XAxis::Levels(levels) => Axis::labelled(
+            x_lo,
+            x_hi,
+            levels
+                .iter()
+                .enumerate()
+                .map(|(i, l)| ((i + 1) as f64, clean(l)))
+                .collect(),
+        ),
+    };
     let last = panels.len() - 1;
     let mut marker_px: Vec<i32> = Vec::new();
 
@@ -230,6 +284,18 @@ fn draw(
                 chart
                     .draw_series(LineSeries::new(series.points.iter().copied(), style))
                     .map_err(backend)?;
+                // On a level axis each level's value is a point, as in a
+                // main-effects plot.
+                if matches!(kind, XAxis::Levels(_)) {
+                    chart
+                        .draw_series(
+                            series
+                                .points
+                                .iter()
+                                .map(|p| Circle::new(*p, 3, style.filled())),
+                        )
+                        .map_err(backend)?;
+                }
             }
         }
 

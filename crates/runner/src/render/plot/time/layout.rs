@@ -2,12 +2,16 @@
 //! rows of the marker labels.
 
 use super::super::figure::{Marker, Panel, PlotError, check_canvas};
-use super::super::style::{clean, text_width};
+use super::super::style::{clean, text_width, wrap};
 
 /// Outer margin.
 pub(super) const MARGIN: u32 = 12;
 /// Height of the title strip.
 pub(super) const TITLE_H: u32 = 34;
+/// Height of each further line of a wrapped title.
+pub(super) const TITLE_LINE_H: u32 = 20;
+/// Most lines of a title.
+const TITLE_LINES: usize = 3;
 /// Height of one row of marker labels.
 pub(super) const MARKER_ROW_H: u32 = 15;
 /// At most this many rows of marker labels.
@@ -68,6 +72,8 @@ pub(super) fn marker_groups(markers: &[Marker], range: (f64, f64)) -> Vec<(f64, 
 
 /// Pixel geometry of the whole figure.
 pub(super) struct Layout {
+    /// The title's lines (none without a title).
+    pub(super) title_lines: Vec<String>,
     /// Height of the title strip.
     pub(super) title_h: u32,
     /// Height of the marker-label strip between the first panel's heading
@@ -92,10 +98,20 @@ impl Layout {
         (x_lo, x_hi): (f64, f64),
     ) -> Result<Self, PlotError> {
         let n = u32::try_from(panels.len()).unwrap_or(u32::MAX);
-        let title_h = if title.trim().is_empty() {
-            MARGIN
+        let title_lines = if title.trim().is_empty() {
+            Vec::new()
         } else {
-            TITLE_H
+            let one = clean(title);
+            let room = f64::from(w.saturating_sub(2 * MARGIN));
+            if text_width(&one, TITLE_PX) <= room {
+                vec![one]
+            } else {
+                wrap(&one, TITLE_PX, room, TITLE_LINES)
+            }
+        };
+        let title_h = match title_lines.len() {
+            0 => MARGIN,
+            k => TITLE_H + (k as u32 - 1) * TITLE_LINE_H,
         };
         let longest = panels
             .iter()
@@ -131,6 +147,7 @@ impl Layout {
         let min_h = fixed_h.saturating_add(n.saturating_mul(MIN_PLOT_H));
         check_canvas((w, h), (min_w, min_h))?;
         Ok(Layout {
+            title_lines,
             title_h,
             marker_h,
             marker_rows,

@@ -1,10 +1,11 @@
-//! The SVG figures of the Taguchi parts of an analysis: the interaction plot
+//! The SVG figures of the Taguchi parts of an analysis (from the report's
+//! types, drawn with this module's plots): the interaction plot
 //! (one panel per index and interaction, one line per level of the first
 //! factor over the levels of the second; parallel lines mean no interaction)
 //! and the main effects of the S/N ratios of replicated indices.
 
 use crate::contract::analyze::AnalyzeReport;
-use crate::render::plot::{FactorEffect, MainEffects, Panel, Series, main_effects_plot, time_plot};
+use super::{FactorEffect, MainEffects, Panel, Series, level_plot, main_effects_plot};
 
 /// The interaction plot of `a`, `None` without interactions.
 pub fn interactions_svg(title: &str, a: &AnalyzeReport) -> anyhow::Result<Option<String>> {
@@ -16,8 +17,8 @@ pub fn interactions_svg(title: &str, a: &AnalyzeReport) -> anyhow::Result<Option
             };
             panels.push(Panel {
                 title: format!(
-                    "index {}: {} (one line per level of {})",
-                    ix.name, x.label, x.factors[0]
+                    "index {}: {} (one line per level of {}, over the levels of {})",
+                    ix.name, x.label, x.factors[0], x.factors[1]
                 ),
                 y_label: format!("mean {}", ix.name),
                 series: t
@@ -39,10 +40,19 @@ pub fn interactions_svg(title: &str, a: &AnalyzeReport) -> anyhow::Result<Option
     if panels.is_empty() {
         return Ok(None);
     }
-    let h = (180 * panels.len() as u32 + 120).min(4000);
-    time_plot(
+    // The levels of the second factors (every interaction of a design is
+    // between factors of one array, so of one level count per panel).
+    let n = panels
+        .iter()
+        .flat_map(|p| p.series.iter().map(|s| s.points.len()))
+        .max()
+        .unwrap_or(0);
+    let levels: Vec<String> = (1..=n).map(|l| l.to_string()).collect();
+    let h = (180 * panels.len() as u32 + 140).min(4000);
+    level_plot(
         &format!("{title}: interactions"),
-        "level of the second factor",
+        "level of the second factor (named in each panel's title)",
+        &levels,
         &panels,
         (900, h),
     )
