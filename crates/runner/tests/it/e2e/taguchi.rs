@@ -275,3 +275,58 @@ fn analyze_takes_columns_interactions_replicates_and_a_confirmation() {
         assert!(svg.starts_with("<svg") && svg.contains(expect), "{f}");
     }
 }
+
+/// The text elements of an SVG, trimmed, with their font size.
+fn svg_texts(svg: &str) -> Vec<(f64, String)> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let (attrs, rest) = t.split_once('>')?;
+            let body = rest.split("</text>").next()?.trim().to_string();
+            let size = attrs
+                .split("font-size=\"")
+                .nth(1)?
+                .split('"')
+                .next()?
+                .parse()
+                .ok()?;
+            Some((size, body))
+        })
+        .collect()
+}
+
+#[test]
+fn the_interaction_plot_reads_levels_and_keeps_a_long_title_on_the_canvas() {
+    let dir = std::env::temp_dir().join(format!("hmcvt-e2e-taguchi-{}-levels", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.display().to_string();
+    ok(&["run", "designs/taguchi/f2n-f3p-planetary-l27.json", "--trace", &d]);
+    let svg = std::fs::read_to_string(dir.join("interactions.svg")).unwrap();
+    let texts = svg_texts(&svg);
+    // The x axis: the levels 1, 2, 3, nothing between them.
+    let ticks: Vec<&str> = texts
+        .iter()
+        .filter(|(px, _)| *px == 11.0)
+        .map(|(_, t)| t.as_str())
+        .filter(|t| t.chars().all(|c| c.is_ascii_digit() || c == '.'))
+        .collect();
+    assert!(
+        ticks.iter().filter(|t| **t == "2").count() >= 1 && !ticks.iter().any(|t| t.contains('.')),
+        "x ticks {ticks:?}"
+    );
+    // The title (16 px, bold) wraps: every line fits the 900 px canvas at the
+    // layout's 0.6 em per character, and together they are the whole title.
+    let title: Vec<&str> = texts
+        .iter()
+        .filter(|(px, _)| *px == 16.0)
+        .map(|(_, t)| t.as_str())
+        .collect();
+    assert!(title.len() >= 2, "{title:?}");
+    for line in &title {
+        assert!(line.chars().count() as f64 * 0.6 * 16.0 <= 900.0 - 2.0 * 12.0, "{line}");
+    }
+    assert_eq!(
+        title.join(" "),
+        "F2(N) → F3(P): planetary clutches C1–C4 in an L27 with the interactions C1×C2 and C1×C3: interactions"
+    );
+}

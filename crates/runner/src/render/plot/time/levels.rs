@@ -41,3 +41,38 @@ pub(super) fn level_range(panels: &[Panel], levels: &[String]) -> Result<(f64, f
     let pad = if n > 6 { 0.25 } else { 0.5 };
     Ok((1.0 - pad, n as f64 + pad))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::plot::Series;
+
+    fn panel(points: Vec<(f64, f64)>) -> Panel {
+        Panel {
+            title: "p".into(),
+            y_label: "y".into(),
+            series: vec![Series {
+                name: "s".into(),
+                points,
+            }],
+        }
+    }
+
+    #[test]
+    fn a_level_axis_holds_points_at_its_levels_only() {
+        let levels: Vec<String> = ["1", "2", "3"].map(String::from).to_vec();
+        let ok = panel(vec![(1.0, 0.0), (2.0, 1.0), (3.0, 0.5)]);
+        assert_eq!(level_range(&[ok], &levels), Ok((0.5, 3.5)));
+        for x in [1.5, 0.0, 4.0] {
+            let bad = panel(vec![(1.0, 0.0), (x, 1.0)]);
+            assert!(
+                matches!(
+                    level_range(&[bad], &levels),
+                    Err(PlotError::NotALevel { levels: 3, .. })
+                ),
+                "x = {x}"
+            );
+        }
+        assert!(level_range(&[panel(vec![(1.0, 0.0)])], &[]).is_err());
+    }
+}
