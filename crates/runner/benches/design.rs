@@ -47,6 +47,7 @@ fn bench(c: &mut Criterion) {
                 jobs,
                 trace_rate_hz: None,
                 missing: Missing::Skip,
+                pooling: None,
             };
             let r = run_design(&loaded, &cfg).expect("the design runs");
             let all = || r.outcomes.iter().chain(r.confirmation.iter()).flatten();

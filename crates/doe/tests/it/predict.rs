@@ -390,7 +390,10 @@ fn recommended_levels_that_are_a_run_of_the_array_are_named_and_compared_with_th
     assert_eq!(p.run, Some(9));
     let c = confirm(&p, &[8.64], &check).unwrap();
     let messages: Vec<String> = c.flags.iter().map(Flag::message).collect();
-    assert_eq!(messages[0], "the recommended levels are run 9 of the array (8.64)");
+    assert_eq!(
+        messages[0],
+        "the recommended levels are run 9 of the array (8.64)"
+    );
     assert!(
         c.flags.contains(&Flag::WorseThanBestRun {
             subject: Subject::Observed,

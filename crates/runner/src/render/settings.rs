@@ -22,7 +22,11 @@ pub fn header_lines(a: &AnalyzeReport) -> Vec<String> {
     let sn: Vec<String> = a
         .indices
         .iter()
-        .filter_map(|i| i.replicated.as_ref().map(|r| format!("{} {}", i.name, r.sn)))
+        .filter_map(|i| {
+            i.replicated
+                .as_ref()
+                .map(|r| format!("{} {}", i.name, r.sn))
+        })
         .collect();
     let mut lines = vec![
         format!(

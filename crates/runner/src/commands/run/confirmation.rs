@@ -7,9 +7,9 @@ use hmcvt_sim::Outcome;
 
 use super::figures::{commands, figures, quantity};
 use super::noise::simulate;
-use crate::contract::run::NoiseCondition;
 use crate::commands::analyze::{Request, taguchi};
 use crate::contract::analyze::AnalyzeReport;
+use crate::contract::run::NoiseCondition;
 use crate::contract::run::{Confirmation, PredictedSimulated, RunRecord};
 use crate::input::design::{Loaded, Quantity};
 use hmcvt_doe::Role;
@@ -86,9 +86,8 @@ pub(super) fn confirm(
             let simulated = observed
                 .as_ref()
                 .map(|v| v.iter().sum::<f64>() / v.len() as f64);
-            let verdict = observed.and_then(|y| {
-                taguchi::verdict(req, i, &levels, &y, domain(spec.quantity)).ok()
-            });
+            let verdict = observed
+                .and_then(|y| taguchi::verdict(req, i, &levels, &y, domain(spec.quantity)).ok());
             PredictedSimulated {
                 name: spec.name.clone(),
                 predicted,

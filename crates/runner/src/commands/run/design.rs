@@ -135,7 +135,11 @@ pub fn run_design(loaded: &Loaded, cfg: &RunConfig) -> anyhow::Result<DesignRun>
 }
 
 /// The record of a run simulated once.
-fn record(loaded: &Loaded, plan: &crate::input::design::RunPlan, o: &Result<Outcome, String>) -> RunRecord {
+fn record(
+    loaded: &Loaded,
+    plan: &crate::input::design::RunPlan,
+    o: &Result<Outcome, String>,
+) -> RunRecord {
     let d = &loaded.design;
     let (status, error, responses, figs) = match o {
         Ok(o) => (
@@ -297,7 +301,11 @@ pub fn request(loaded: &Loaded, responses: Responses) -> Request {
 }
 
 /// [`request`] with `pooling` instead of the design's rule, when given.
-fn request_with(loaded: &Loaded, responses: Responses, pooling: Option<hmcvt_doe::Pooling>) -> Request {
+fn request_with(
+    loaded: &Loaded,
+    responses: Responses,
+    pooling: Option<hmcvt_doe::Pooling>,
+) -> Request {
     let d = &loaded.design;
     Request {
         array: loaded.array.clone(),

@@ -22,8 +22,8 @@ pub mod args;
 pub(crate) mod confirmation;
 pub mod continuous;
 mod design;
-pub(crate) mod noise;
 pub(crate) mod figures;
+pub(crate) mod noise;
 pub mod parallel;
 pub(crate) mod plots;
 mod ranking;
@@ -68,7 +68,9 @@ pub fn command(args: &RunArgs) -> anyhow::Result<String> {
         trace_rate_hz: (args.trace.is_some() || args.html.is_some())
             .then_some(output::TRACE_RATE_HZ),
         missing: args.missing,
-        pooling: args.pooling.map(crate::commands::analyze::args::PoolingArg::pooling),
+        pooling: args
+            .pooling
+            .map(crate::commands::analyze::args::PoolingArg::pooling),
     };
     let done = run_design(&loaded, &cfg)?;
     if let Some(dir) = &args.trace {

@@ -7,9 +7,9 @@
 use hmcvt_doe::sn_ratio;
 use hmcvt_sim::{Outcome, SimOptions};
 
+use super::args::Missing;
 use super::figures::{figures, quantity};
 use super::parallel::simulate_all;
-use super::args::Missing;
 use crate::commands::noise::{Point, draws};
 use crate::contract::run::{NoiseCondition, NoiseRun, RunRecord, RunStatus};
 use crate::input::design::{IndexSpec, Loaded, RunPlan};
@@ -90,7 +90,10 @@ pub(super) fn record(
             first.error.as_deref().unwrap_or_default()
         );
         if failed.len() > 1 {
-            let others: Vec<String> = failed[1..].iter().map(|n| n.condition.to_string()).collect();
+            let others: Vec<String> = failed[1..]
+                .iter()
+                .map(|n| n.condition.to_string())
+                .collect();
             e.push_str(&format!(
                 " (it fails under noise condition{} {} too)",
                 if others.len() == 1 { "" } else { "s" },
@@ -100,7 +103,10 @@ pub(super) fn record(
         e
     });
     let values = |i: usize| -> Option<Vec<f64>> {
-        noise.iter().map(|n| n.responses[i]).collect::<Option<Vec<f64>>>()
+        noise
+            .iter()
+            .map(|n| n.responses[i])
+            .collect::<Option<Vec<f64>>>()
     };
     let responses = (0..indices.len())
         .map(|i| values(i).map(|v| v.iter().sum::<f64>() / v.len() as f64))

@@ -4,8 +4,8 @@
 use super::design::DesignRun;
 use crate::input::design::Loaded;
 use crate::render::html::run::{Plot, Plots};
-use crate::render::svg::{effects_svg, shift_svg};
 use crate::render::plot::taguchi::{interactions_svg, sn_effects_svg};
+use crate::render::svg::{effects_svg, shift_svg};
 
 /// The plots of a design (`<name>-effects.svg`, `<name>-confirmation.svg`,
 /// `<name>-run-NN.svg` of an explicit-run design) and the files they are
@@ -34,7 +34,10 @@ pub(crate) fn plots_and_files(
         let commands = c.schedule();
         let title = match &loaded.design.noise {
             None => format!("{name}: confirmation run {}", c.levels),
-            Some(_) => format!("{name}: confirmation run {} under noise condition 1", c.levels),
+            Some(_) => format!(
+                "{name}: confirmation run {} under noise condition 1",
+                c.levels
+            ),
         };
         if let Some(svg) = shift_svg(&title, o, &commands, span)? {
             let file = format!("{name}-confirmation.svg");

@@ -16,7 +16,8 @@ pub fn write_traces(dir: &Path, loaded: &Loaded, done: &DesignRun) -> anyhow::Re
     if let Some(a) = &done.report.analysis {
         let svg = effects_svg(loaded, a)?;
         write_file(&dir.join("effects.svg"), svg.as_bytes())?;
-        if let Some(svg) = crate::render::plot::taguchi::interactions_svg(&loaded.design.title, a)? {
+        if let Some(svg) = crate::render::plot::taguchi::interactions_svg(&loaded.design.title, a)?
+        {
             write_file(&dir.join("interactions.svg"), svg.as_bytes())?;
         }
         if let Some(svg) = crate::render::plot::taguchi::sn_effects_svg(&loaded.design.title, a)? {
@@ -31,7 +32,10 @@ pub fn write_traces(dir: &Path, loaded: &Loaded, done: &DesignRun) -> anyhow::Re
         }
         let title = match &loaded.design.noise {
             None => format!("{} — run {}", loaded.design.name, plan.run),
-            Some(_) => format!("{} — run {} under noise condition 1", loaded.design.name, plan.run),
+            Some(_) => format!(
+                "{} — run {} under noise condition 1",
+                loaded.design.name, plan.run
+            ),
         };
         let span = hmcvt_sim::SimOptions::for_transmission(&loaded.transmission).impact_span_s;
         if let Some(svg) = shift_svg(&title, o, &plan.commands, span)? {

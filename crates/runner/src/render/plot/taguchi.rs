@@ -4,8 +4,8 @@
 //! factor over the levels of the second; parallel lines mean no interaction)
 //! and the main effects of the S/N ratios of replicated indices.
 
-use crate::contract::analyze::AnalyzeReport;
 use super::{FactorEffect, MainEffects, Panel, Series, level_plot, main_effects_plot};
+use crate::contract::analyze::AnalyzeReport;
 
 /// The interaction plot of `a`, `None` without interactions.
 pub fn interactions_svg(title: &str, a: &AnalyzeReport) -> anyhow::Result<Option<String>> {

@@ -102,15 +102,7 @@ fn stacked_plot(
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        draw(
-            &root,
-            &layout,
-            x_label,
-            panels,
-            &groups,
-            (x_lo, x_hi),
-            kind,
-        )?;
+        draw(&root, &layout, x_label, panels, &groups, (x_lo, x_hi), kind)?;
         root.present().map_err(backend)?;
     }
     Ok(svg)

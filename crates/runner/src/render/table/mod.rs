@@ -8,9 +8,9 @@ pub mod analyze;
 pub mod calibration;
 pub mod continuous;
 pub mod indices;
+pub mod noise;
 pub mod run;
 pub mod sweep;
-pub mod noise;
 pub mod taguchi;
 
 use comfy_table::{Table, presets};

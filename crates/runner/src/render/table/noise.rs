@@ -25,7 +25,11 @@ pub fn noise_table(r: &RunReport, st: Style) -> String {
         } else {
             String::new()
         };
-        let how = if f.parameter.is_condition() { "+" } else { "×" };
+        let how = if f.parameter.is_condition() {
+            "+"
+        } else {
+            "×"
+        };
         two(f.parameter.as_str(), &format!("{how}{on}"))
     }));
     header.extend([
@@ -41,8 +45,13 @@ pub fn noise_table(r: &RunReport, st: Style) -> String {
         row.extend(c.draws.iter().map(|v| right(format!("{v:.4}"))));
         let o = &c.operating;
         row.extend(
-            [o.engine_speed_rpm, o.load_torque_nm, o.main_pressure_bar, o.speed_valve_flow_l_min]
-                .map(|v| right(format!("{v:.2}"))),
+            [
+                o.engine_speed_rpm,
+                o.load_torque_nm,
+                o.main_pressure_bar,
+                o.speed_valve_flow_l_min,
+            ]
+            .map(|v| right(format!("{v:.2}"))),
         );
         t.add_row(row);
     }
@@ -50,7 +59,11 @@ pub fn noise_table(r: &RunReport, st: Style) -> String {
         summary(n),
         "each run is simulated under every noise condition: its index values in the runs table are their means (shift, speed and torque figures per condition: --format json, runs[].noise); the S/N ratios are taken over them by each index's goal".to_string(),
     ];
-    format!("{}{}", st.heading("Noise conditions"), st.table_with_notes(&t, &notes))
+    format!(
+        "{}{}",
+        st.heading("Noise conditions"),
+        st.table_with_notes(&t, &notes)
+    )
 }
 
 fn summary(n: &Noise) -> String {

@@ -146,7 +146,12 @@ pub fn render(r: &RunReport, st: Style) -> String {
              around Taguchi's prediction from the factors the ANOVA keeps (docs/taguchi.md)"
                 .into(),
         );
-        if let Some(n) = c.indices.first().map(|ix| ix.replicates.len()).filter(|&n| n > 0) {
+        if let Some(n) = c
+            .indices
+            .first()
+            .map(|ix| ix.replicates.len())
+            .filter(|&n| n > 0)
+        {
             notes.push(format!(
                 "with noise: Simulated is the mean over the {n} noise conditions, and the verdict takes the {n} values as replicates"
             ));

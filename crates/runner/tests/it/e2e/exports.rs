@@ -50,7 +50,10 @@ fn every_csv_export_has_crlf_line_ends() {
         "--trace",
         trace.to_str().unwrap(),
     ]);
-    crlf_only("simulate --trace", &std::fs::read_to_string(&trace).unwrap());
+    crlf_only(
+        "simulate --trace",
+        &std::fs::read_to_string(&trace).unwrap(),
+    );
     // The traces still read back.
     let out = ok(&["indices", trace.to_str().unwrap(), "--from-s", "9.5"]);
     assert!(out.contains("shift time"), "{out}");

@@ -80,7 +80,10 @@ fn one_run_of_a_design_with_interactions_and_noise_reaches_a_confirmed_optimum()
         }
         assert_eq!(rep["sn_table"]["rows"].as_array().unwrap().len(), 4);
     }
-    assert_eq!(a["indices"][0]["replicated"]["sn"], "nominal_is_best_variance");
+    assert_eq!(
+        a["indices"][0]["replicated"]["sn"],
+        "nominal_is_best_variance"
+    );
     // The noise really varies the responses (the outer array is not three
     // copies of one simulation).
     let first = &runs[0]["noise"];
@@ -137,10 +140,13 @@ fn plain_replicates_are_refused_because_the_model_is_deterministic() {
     );
 }
 
+/// A noise error case: file name, the edit, the expected message.
+type Case = (&'static str, fn(&mut Value), &'static str);
+
 #[test]
 fn noise_errors_name_the_file_and_the_place() {
     let dir = temp_dir("errors");
-    let cases: [(&str, fn(&mut Value), &str); 4] = [
+    let cases: [Case; 4] = [
         (
             "one.json",
             |v| v["noise"]["replicates"] = json!(1),

@@ -74,5 +74,8 @@ fn run_pools_as_the_design_or_the_command_line_says_and_prints_the_rule() {
     );
 
     let bad = planetary("bad.json", |v| v["pooling"] = json!("sometimes"));
-    input_error(&["run", &bad], "bad.json: pooling: unknown variant `sometimes`");
+    input_error(
+        &["run", &bad],
+        "bad.json: pooling: unknown variant `sometimes`",
+    );
 }

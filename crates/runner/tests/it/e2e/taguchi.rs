@@ -300,7 +300,12 @@ fn the_interaction_plot_reads_levels_and_keeps_a_long_title_on_the_canvas() {
     let dir = std::env::temp_dir().join(format!("hmcvt-e2e-taguchi-{}-levels", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let d = dir.display().to_string();
-    ok(&["run", "designs/taguchi/f2n-f3p-planetary-l27.json", "--trace", &d]);
+    ok(&[
+        "run",
+        "designs/taguchi/f2n-f3p-planetary-l27.json",
+        "--trace",
+        &d,
+    ]);
     let svg = std::fs::read_to_string(dir.join("interactions.svg")).unwrap();
     let texts = svg_texts(&svg);
     // The x axis: the levels 1, 2, 3, nothing between them.
@@ -323,7 +328,10 @@ fn the_interaction_plot_reads_levels_and_keeps_a_long_title_on_the_canvas() {
         .collect();
     assert!(title.len() >= 2, "{title:?}");
     for line in &title {
-        assert!(line.chars().count() as f64 * 0.6 * 16.0 <= 900.0 - 2.0 * 12.0, "{line}");
+        assert!(
+            line.chars().count() as f64 * 0.6 * 16.0 <= 900.0 - 2.0 * 12.0,
+            "{line}"
+        );
     }
     assert_eq!(
         title.join(" "),
