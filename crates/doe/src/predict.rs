@@ -691,7 +691,7 @@ pub struct ConfirmationCheck<'a> {
 ///
 /// ```
 /// use hmcvt_doe::{Column, Goal, named, anova::{anova, AnovaOptions}};
-/// use hmcvt_doe::predict::{ConfirmationCheck, Domain, PredictionOptions, Verdict, confirm, predict};
+/// use hmcvt_doe::predict::{ConfirmationCheck, Domain, Flag, PredictionOptions, Verdict, confirm, predict};
 ///
 /// let l9 = named("L9")?;
 /// let columns = [
@@ -711,7 +711,11 @@ pub struct ConfirmationCheck<'a> {
 /// };
 /// let c = confirm(&p, &[p.mean - 0.1], &check)?;
 /// assert_eq!(c.verdict, Verdict::Confirmed);
-/// assert!(c.flags.is_empty());
+/// // A1 B1 is run 1, the best run: the confirmation repeats it.
+/// assert_eq!(
+///     c.flags,
+///     [Flag::RecommendedIsRun { run: 1, response: 10.0, best: true }]
+/// );
 /// # Ok::<(), hmcvt_doe::DoeError>(())
 /// ```
 pub fn confirm(

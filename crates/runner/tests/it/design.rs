@@ -697,7 +697,7 @@ fn types_missing_and_unknown_keys() {
         case(
             L9,
             Edit::Text("\"blank_columns\"", "\"blanks\""),
-            "blanks: unknown field `blanks`, expected one of `name`, `title`, `description`, `shift`, `condition`, `transmission`, `experiment`, `factors`, `interactions`, `blank_columns`, `fixed`, `first_command_s`, `indices`, `horizon_after_last_command_s`, `solver`, `published` (line 59, column 10)",
+            "blanks: unknown field `blanks`, expected one of `name`, `title`, `description`, `shift`, `condition`, `transmission`, `experiment`, `factors`, `interactions`, `blank_columns`, `fixed`, `first_command_s`, `indices`, `pooling`, `noise`, `horizon_after_last_command_s`, `solver`, `published` (line 59, column 10)",
         ),
         case(
             L9,
@@ -1034,7 +1034,7 @@ fn names_and_labels() {
         case(
             L9,
             json(|v| v["shiftx\r"] = json!(1)),
-            "shiftx\\r: unknown field `shiftx\\r`, expected one of `name`, `title`, `description`, `shift`, `condition`, `transmission`, `experiment`, `factors`, `interactions`, `blank_columns`, `fixed`, `first_command_s`, `indices`, `horizon_after_last_command_s`, `solver`, `published` (line 101, column 12)",
+            "shiftx\\r: unknown field `shiftx\\r`, expected one of `name`, `title`, `description`, `shift`, `condition`, `transmission`, `experiment`, `factors`, `interactions`, `blank_columns`, `fixed`, `first_command_s`, `indices`, `pooling`, `noise`, `horizon_after_last_command_s`, `solver`, `published` (line 101, column 12)",
         ),
     ]);
 }

@@ -27,7 +27,8 @@ pub(crate) fn plots_and_files(
             files.push((format!("{name}-interactions.svg"), svg));
         }
         if let Some(svg) = sn_effects_svg(&loaded.design.title, a)? {
-            files.push((format!("{name}-sn-effects.svg"), svg));
+            files.push((format!("{name}-sn-effects.svg"), svg.clone()));
+            plots.sn_effects = Some(svg);
         }
     }
     if let (Some(c), Some(Ok(o))) = (&r.confirmation, &run.confirmation) {

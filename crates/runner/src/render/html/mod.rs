@@ -24,6 +24,7 @@ pub mod calibrate;
 pub mod continuous;
 pub mod run;
 pub mod sweep;
+pub mod taguchi;
 mod verdict;
 
 use std::fmt::Write as _;

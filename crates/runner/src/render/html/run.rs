@@ -23,6 +23,8 @@ pub struct Plot {
 pub struct Plots {
     /// Main effects of the analysed indices.
     pub effects: Option<String>,
+    /// Main effects of the S/N ratios (a design with noise).
+    pub sn_effects: Option<String>,
     /// The shift of the confirmation run.
     pub confirmation: Option<Plot>,
     /// The shifts of an explicit-run design, in run order.
@@ -256,6 +258,7 @@ fn analysis_tables(r: &RunReport, pairs: &[Pair], source: &str) -> Vec<Table> {
 pub fn render(p: &mut Page, r: &RunReport, plots: &Plots, level: u8) {
     let sub = level + 1;
     p.table(&condition_table(r));
+    super::taguchi::noise(p, r);
     for w in &r.warnings {
         p.para_class("warn", &format!("warning: {w}"));
     }
@@ -317,6 +320,7 @@ pub fn render(p: &mut Page, r: &RunReport, plots: &Plots, level: u8) {
     if let Some(a) = &r.analysis {
         p.heading(level, "Analysis of this model's runs");
         super::analysis::render(p, a, &|n| index_unit(r, n), plots.effects.as_deref(), sub);
+        super::taguchi::replicated(p, a, plots.sn_effects.as_deref());
     }
     if let Some(c) = &r.confirmation {
         p.heading(

@@ -109,7 +109,7 @@ fn one_run_of_a_design_with_interactions_and_noise_reaches_a_confirmed_optimum()
 }
 
 #[test]
-fn trace_writes_the_main_effects_of_the_sn_ratios() {
+fn trace_and_html_show_the_noise_and_the_sn_ratios() {
     let dir = temp_dir("trace");
     let p = noisy(&dir, "noisy.json", |_| {});
     let traces = dir.join("traces");
@@ -117,6 +117,19 @@ fn trace_writes_the_main_effects_of_the_sn_ratios() {
     let svg = std::fs::read_to_string(traces.join("sn-effects.svg")).unwrap();
     assert!(svg.contains("main effects of the S/N ratios"), "{svg}");
     assert!(traces.join("effects.svg").exists());
+    // The page has the noise conditions, the per-run S/N ratios, the
+    // response tables and the S/N main effects.
+    let page = dir.join("noisy.html");
+    ok(&["run", &p, "--html", page.to_str().unwrap()]);
+    let html = std::fs::read_to_string(&page).unwrap();
+    for expect in [
+        "Noise conditions: 3 drawn with seed 7",
+        "Per-run means and S/N ratios",
+        "Response table for S/N ratios (dB) of IV",
+        "Main effects of the S/N ratios",
+    ] {
+        assert!(html.contains(expect), "{expect}");
+    }
 }
 
 #[test]

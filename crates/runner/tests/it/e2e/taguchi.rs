@@ -315,10 +315,11 @@ fn the_interaction_plot_reads_levels_and_keeps_a_long_title_on_the_canvas() {
         .map(|(_, t)| t.as_str())
         .filter(|t| t.chars().all(|c| c.is_ascii_digit() || c == '.'))
         .collect();
-    assert!(
-        ticks.iter().filter(|t| **t == "2").count() >= 1 && !ticks.iter().any(|t| t.contains('.')),
-        "x ticks {ticks:?}"
-    );
+    // (the x axis is drawn last, under the last panel; the y ticks before)
+    assert_eq!(ticks[ticks.len() - 3..], ["1", "2", "3"], "ticks {ticks:?}");
+    for fractional in ["1.25", "1.50", "1.75", "2.25", "2.50", "2.75"] {
+        assert!(!ticks.contains(&fractional), "ticks {ticks:?}");
+    }
     // The title (16 px, bold) wraps: every line fits the 900 px canvas at the
     // layout's 0.6 em per character, and together they are the whole title.
     let title: Vec<&str> = texts
