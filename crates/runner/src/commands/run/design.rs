@@ -212,11 +212,18 @@ fn analyse(
                 }
                 Missing::Mean => {
                     let m = known.iter().sum::<f64>() / known.len() as f64;
-                    warnings.push(format!(
-                        "index {}: {} missing run values replaced by the mean of the others ({m:.4})",
-                        ix.name,
-                        col.len() - known.len()
-                    ));
+                    let missing_runs = col.len() - known.len();
+                    warnings.push(if d.noise.is_some() {
+                        format!(
+                            "index {}: {missing_runs} missing run values replaced, under each noise condition, by the mean of the other runs under it",
+                            ix.name
+                        )
+                    } else {
+                        format!(
+                            "index {}: {missing_runs} missing run values replaced by the mean of the others ({m:.4})",
+                            ix.name
+                        )
+                    });
                     values.push(col.iter().map(|v| v.unwrap_or(m)).collect());
                     continue;
                 }

@@ -217,9 +217,27 @@ fn a_run_that_fails_under_a_noise_condition_is_reported_not_dropped() {
     assert!(r["analysis"].is_null());
     // --missing mean puts, under each condition, the other runs' mean in
     // its place, and the analysis goes on with replicates.
-    let out = ok(&["run", &p, "--format", "json", "--missing", "mean"]);
-    let r: Value = serde_json::from_str(&out).unwrap();
-    assert!(r["analysis"]["indices"][0]["replicated"].is_object());
+    let out = hmcvt(&["run", &p, "--format", "json", "--missing", "mean"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("index II: 1 missing run values replaced, under each noise condition, by the mean of the other runs under it"),
+        "{stderr}"
+    );
+    let r: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rep = &r["analysis"]["indices"][1]["replicated"];
+    // Run 3's value under condition c is the mean of the other runs' under c.
+    for c in 0..3 {
+        let others: Vec<f64> = r["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|x| x["run"] != 3)
+            .map(|x| x["noise"][c]["responses"][1].as_f64().unwrap())
+            .collect();
+        let mean = others.iter().sum::<f64>() / others.len() as f64;
+        let got = rep["replicates"][2][c].as_f64().unwrap();
+        assert!((got - mean).abs() <= 1e-12 * mean.abs(), "condition {c}");
+    }
 }
 
 #[test]
