@@ -7,6 +7,7 @@
 use hmcvt_sim::{OperatingCondition, Transmission};
 
 use crate::commands::sweep::rng::SplitMix64;
+use crate::input::design::DesignNoise;
 use crate::input::noise::{Noise, Parameter};
 
 /// `draws[replicate][factor]`: the noise values of every replicate, the
@@ -60,6 +61,42 @@ impl Point {
                 p
             })
             .collect()
+    }
+
+    /// The conditions of a design's noise around `operating` on `t`, each
+    /// with its values (a draw or a level per factor): drawn noise as
+    /// [`Point::noise_points`], an outer array row by row.
+    pub fn design_points(
+        n: &DesignNoise,
+        operating: OperatingCondition,
+        t: &Transmission,
+    ) -> anyhow::Result<Vec<(Vec<f64>, Self)>> {
+        match n {
+            DesignNoise::Drawn(n) => Ok(draws(n)
+                .into_iter()
+                .zip(Self::noise_points(n, operating, t))
+                .collect()),
+            DesignNoise::Outer(o) => {
+                let array = crate::input::array::named(&o.array)
+                    .map_err(|e| anyhow::anyhow!("noise.array: {e}"))?;
+                Ok(array
+                    .rows()
+                    .map(|row| {
+                        let values: Vec<f64> = o
+                            .factors
+                            .iter()
+                            .zip(row)
+                            .map(|(f, &l)| f.levels[usize::from(l)])
+                            .collect();
+                        let mut p = Self::new(operating, t);
+                        for (f, &v) in o.factors.iter().zip(&values) {
+                            p.set(t, f.parameter, &f.clutches, &f.bodies, v, true);
+                        }
+                        (values, p)
+                    })
+                    .collect())
+            }
+        }
     }
 
     /// Sets `param` to `v` (or offsets it by `v` when `offset`; a scale is

@@ -86,8 +86,9 @@ pub struct NoiseRun {
 pub struct NoiseCondition {
     /// 1-based condition.
     pub condition: usize,
-    /// The draw of every noise factor, in the design's order: an offset of
-    /// a condition value, a factor on a scale.
+    /// The value of every noise factor (its draw, or its level in the outer
+    /// array's row), in the design's order: an offset of a condition value,
+    /// a factor on a scale.
     pub draws: Vec<f64>,
     /// The operating condition it runs at.
     pub operating: hmcvt_sim::OperatingCondition,

@@ -46,7 +46,7 @@ pub struct DesignRun {
 pub fn run_design(loaded: &Loaded, cfg: &RunConfig) -> anyhow::Result<DesignRun> {
     let d = &loaded.design;
     let options = options_of(loaded, cfg.trace_rate_hz);
-    let conditions = noise::conditions(loaded);
+    let conditions = noise::conditions(loaded)?;
     let mut by_condition = noise::simulate(loaded, &conditions, &loaded.runs, &options, cfg.jobs)?;
     let mut warnings = Vec::new();
     let records: Vec<RunRecord> = if conditions.is_empty() {

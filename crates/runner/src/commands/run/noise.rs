@@ -10,22 +10,21 @@ use hmcvt_sim::{Outcome, SimOptions};
 use super::args::Missing;
 use super::figures::{figures, quantity};
 use super::parallel::simulate_all;
-use crate::commands::noise::{Point, draws};
+use crate::commands::noise::Point;
 use crate::contract::run::{NoiseCondition, NoiseRun, RunRecord, RunStatus};
 use crate::input::design::{IndexSpec, Loaded, RunPlan};
 
 /// The design under each of its noise conditions (empty without noise):
 /// a condition value offset by its draw, a scale multiplied by it.
-pub(super) fn conditions(loaded: &Loaded) -> Vec<(NoiseCondition, Loaded)> {
+pub(super) fn conditions(loaded: &Loaded) -> anyhow::Result<Vec<(NoiseCondition, Loaded)>> {
     let Some(n) = &loaded.design.noise else {
-        return Vec::new();
+        return Ok(Vec::new());
     };
     let base = &loaded.transmission;
-    Point::noise_points(n, loaded.design.condition, base)
+    Ok(Point::design_points(n, loaded.design.condition, base)?
         .into_iter()
-        .zip(draws(n))
         .enumerate()
-        .map(|(k, (p, d))| {
+        .map(|(k, (d, p))| {
             let mut l = loaded.clone();
             l.transmission = p.apply(base);
             l.design.condition = p.operating;
@@ -36,7 +35,7 @@ pub(super) fn conditions(loaded: &Loaded) -> Vec<(NoiseCondition, Loaded)> {
             };
             (c, l)
         })
-        .collect()
+        .collect())
 }
 
 /// `outcomes[condition][plan]`: `plans` simulated under every condition;

@@ -149,6 +149,6 @@ fn refuse_plain_replicates(text: &str, origin: &str) -> anyhow::Result<()> {
     };
     Err(input(format!(
         "{origin}: replicates: the model is deterministic, so {n} of a run without noise are the same simulation and give the same result (no spread, no S/N); \
-         declare \"noise\": {{\"seed\": …, \"replicates\": …, \"factors\": [the sweep's noise factors]}} to simulate every run under varied conditions (docs/taguchi.md)"
+         declare \"noise\" — drawn conditions {{\"seed\", \"replicates\", \"factors\"}} (the sweep's noise factors) or an outer array {{\"array\", \"factors\"}} — to simulate every run under varied conditions (docs/taguchi.md)"
     )))
 }

@@ -15,6 +15,7 @@ pub mod continuous;
 mod goal;
 mod load;
 mod loaded;
+mod noise;
 mod numbers;
 mod runs;
 mod shifted;
@@ -23,6 +24,7 @@ mod validate;
 
 pub use load::{AnyDesign, load, load_any, load_transmission, parse, reader};
 pub use loaded::{Loaded, RunPlan};
+pub use noise::{DesignNoise, OuterArray, OuterFactor};
 pub use shifted::{SameSchedule, same_schedules};
 pub use types::{
     Design, Experiment, FactorSpec, FixedCommand, IndexSpec, PublishedFigures, Quantity, ShiftSpec,

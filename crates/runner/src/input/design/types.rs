@@ -64,14 +64,15 @@ pub struct Design {
     /// with pooling (docs/taguchi.md).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pooling: Option<hmcvt_doe::Pooling>,
-    /// Noise replicates (an outer array of drawn noise conditions, the
-    /// sweep's noise factors): every run is simulated under each of them,
-    /// and each index's response of a run is their mean, with an S/N ratio
-    /// by the index's goal (docs/taguchi.md). Without it every run is
-    /// simulated once: the model is deterministic, so plain replicates
-    /// would be identical.
+    /// Noise conditions: drawn with the sweep's noise factors (`{"seed",
+    /// "replicates", "factors"}`), or the rows of an outer orthogonal array
+    /// (`{"array": "L4", "factors": [{"parameter", "levels"}]}`). Every run
+    /// is simulated under each; each index's response of a run is their
+    /// mean, with an S/N ratio over them (docs/taguchi.md). Without it every
+    /// run is simulated once: the model is deterministic, so plain
+    /// replicates would be identical.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub noise: Option<crate::input::noise::Noise>,
+    pub noise: Option<super::noise::DesignNoise>,
     /// A run ends at the latest this long after its last command, s (it
     /// ends earlier once settled). Default: the simulator's.
     #[serde(default)]

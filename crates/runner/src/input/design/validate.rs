@@ -306,26 +306,85 @@ fn check_noise(
         return Ok(());
     };
     let bad = |place: &str, msg: String| bad(origin, place, msg);
-    noise::check(n, "noise", &bad)?;
-    for (f, x) in n.factors.iter().enumerate() {
+    let conditions = match n {
+        super::DesignNoise::Drawn(n) => {
+            noise::check(n, "noise", &bad)?;
+            n.replicates
+        }
+        super::DesignNoise::Outer(o) => check_outer(o, &bad)?,
+    };
+    for (f, (p, clutches, bodies)) in n.selectors().into_iter().enumerate() {
         noise::check_selector(
             &format!("noise.factors[{f}]"),
-            x.parameter,
-            &x.clutches,
-            &x.bodies,
+            p,
+            clutches,
+            bodies,
             transmission,
             &bad,
         )?;
     }
-    let total = (runs as u64).saturating_mul(n.replicates as u64);
+    let total = (runs as u64).saturating_mul(conditions as u64);
     if total > noise::MAX_SIMULATIONS {
         return Err(bad(
             "noise.replicates",
             format!(
-                "{total} simulations (replicates × runs), at most {}",
+                "{total} simulations (noise conditions × runs), at most {}",
                 noise::MAX_SIMULATIONS
             ),
         ));
     }
     Ok(())
+}
+
+/// An outer array: a catalogued array, at most one factor per column, as
+/// many finite levels as the column has (a scale's above 0), and at least
+/// two conditions. Returns the number of conditions (the array's runs).
+fn check_outer(
+    o: &super::OuterArray,
+    bad: &impl Fn(&str, String) -> anyhow::Error,
+) -> anyhow::Result<usize> {
+    let array = crate::input::array::named(&o.array).map_err(|e| bad("noise.array", e))?;
+    if o.factors.is_empty() {
+        return Err(bad("noise.factors", "no noise factor".into()));
+    }
+    if o.factors.len() > array.columns() {
+        return Err(bad(
+            "noise.factors",
+            format!(
+                "{} noise factors, but {} has {} columns",
+                o.factors.len(),
+                array.name(),
+                array.columns()
+            ),
+        ));
+    }
+    for (k, f) in o.factors.iter().enumerate() {
+        let want = array.level_count(k).unwrap_or_default();
+        let place = format!("noise.factors[{k}].levels");
+        if f.levels.len() != want {
+            return Err(bad(
+                &place,
+                format!(
+                    "{} levels, but column {} of {} has {want}",
+                    f.levels.len(),
+                    k + 1,
+                    array.name()
+                ),
+            ));
+        }
+        for (j, &v) in f.levels.iter().enumerate() {
+            let scale = !f.parameter.is_condition();
+            if !v.is_finite() || (scale && v <= 0.0) {
+                return Err(bad(
+                    &format!("{place}[{j}]"),
+                    format!(
+                        "{} is not a finite number{}",
+                        crate::error::num(v),
+                        if scale { " > 0 (a factor)" } else { "" }
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(array.runs())
 }

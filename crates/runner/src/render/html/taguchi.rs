@@ -13,19 +13,15 @@ pub fn noise(p: &mut Page, r: &RunReport) {
         return;
     };
     let mut head = vec!["Condition".to_string()];
-    head.extend(n.factors.iter().map(|f| {
-        let how = if f.parameter.is_condition() {
-            "+"
-        } else {
-            "×"
-        };
-        let on = [f.clutches.join(", "), f.bodies.join(", ")].concat();
+    head.extend(n.selectors().into_iter().map(|(p, clutches, bodies)| {
+        let how = if p.is_condition() { "+" } else { "×" };
+        let on = [clutches.join(", "), bodies.join(", ")].concat();
         let on = if on.is_empty() {
             String::new()
         } else {
             format!(" {on}")
         };
-        format!("{} ({how}){on}", f.parameter.as_str())
+        format!("{} ({how}){on}", p.as_str())
     }));
     head.extend(
         [
@@ -38,8 +34,8 @@ pub fn noise(p: &mut Page, r: &RunReport) {
     );
     let mut t = Table::new(
         format!(
-            "Noise conditions: {} drawn with seed {}; every run is simulated under each, its index values are their means",
-            n.replicates, n.seed
+            "Noise conditions: {}; every run is simulated under each, its index values are their means",
+            crate::render::table::noise::summary(n)
         ),
         head,
     );

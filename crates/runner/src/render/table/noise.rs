@@ -5,7 +5,7 @@ use comfy_table::{Cell, CellAlignment};
 
 use super::Style;
 use crate::contract::run::RunReport;
-use crate::input::noise::Noise;
+use crate::input::design::DesignNoise;
 
 /// The noise section of a run report, empty without noise.
 pub fn noise_table(r: &RunReport, st: Style) -> String {
@@ -17,20 +17,16 @@ pub fn noise_table(r: &RunReport, st: Style) -> String {
         Style::Markdown => format!("{name} {unit}"),
     };
     let mut header = vec!["Condition".to_string()];
-    header.extend(n.factors.iter().map(|f| {
-        let on = if !f.clutches.is_empty() {
-            format!(" {}", f.clutches.join(","))
-        } else if !f.bodies.is_empty() {
-            format!(" {}", f.bodies.join(","))
+    header.extend(n.selectors().into_iter().map(|(p, clutches, bodies)| {
+        let on = if !clutches.is_empty() {
+            format!(" {}", clutches.join(","))
+        } else if !bodies.is_empty() {
+            format!(" {}", bodies.join(","))
         } else {
             String::new()
         };
-        let how = if f.parameter.is_condition() {
-            "+"
-        } else {
-            "×"
-        };
-        two(f.parameter.as_str(), &format!("{how}{on}"))
+        let how = if p.is_condition() { "+" } else { "×" };
+        two(p.as_str(), &format!("{how}{on}"))
     }));
     header.extend([
         two("Engine", "(r/min)"),
@@ -66,7 +62,33 @@ pub fn noise_table(r: &RunReport, st: Style) -> String {
     )
 }
 
-fn summary(n: &Noise) -> String {
+/// The noise block in words.
+pub fn summary(n: &DesignNoise) -> String {
+    let n = match n {
+        DesignNoise::Drawn(n) => n,
+        DesignNoise::Outer(o) => {
+            let factors: Vec<String> = o
+                .factors
+                .iter()
+                .enumerate()
+                .map(|(k, f)| {
+                    let levels: Vec<String> = f.levels.iter().map(|v| v.to_string()).collect();
+                    format!(
+                        "{} on column {} at {}",
+                        f.parameter.as_str(),
+                        k + 1,
+                        levels.join(", ")
+                    )
+                })
+                .collect();
+            return format!(
+                "the {} rows of the outer array {}: {} (+: an offset of the design's condition, ×: a factor)",
+                crate::input::array::named(&o.array).map_or(0, |a| a.runs()),
+                o.array,
+                factors.join("; ")
+            );
+        }
+    };
     use crate::input::noise::Distribution;
     let factors: Vec<String> = n
         .factors

@@ -123,7 +123,7 @@ fn trace_and_html_show_the_noise_and_the_sn_ratios() {
     ok(&["run", &p, "--html", page.to_str().unwrap()]);
     let html = std::fs::read_to_string(&page).unwrap();
     for expect in [
-        "Noise conditions: 3 drawn with seed 7",
+        "Noise conditions: 3 conditions drawn with seed 7",
         "Per-run means and S/N ratios",
         "Response table for S/N ratios (dB) of IV",
         "Main effects of the S/N ratios",
@@ -178,7 +178,7 @@ fn noise_errors_name_the_file_and_the_place() {
         (
             "many.json",
             |v| v["noise"]["replicates"] = json!(20000),
-            "many.json: noise.replicates: 180000 simulations (replicates × runs), at most 100000",
+            "many.json: noise.replicates: 180000 simulations (noise conditions × runs), at most 100000",
         ),
     ];
     for (name, edit, expect) in cases {
@@ -254,4 +254,76 @@ fn a_sweep_refuses_a_base_design_with_noise() {
         &["plan", sweep.to_str().unwrap()],
         "design: base.json declares noise; a sweep's noise replicates go in the sweep file's \"noise\"",
     );
+}
+
+/// The noise of `noisy` as Taguchi's outer array: L4, three two-level noise
+/// factors on its columns.
+fn outer(v: &mut Value) {
+    v["noise"] = json!({
+        "array": "L4",
+        "factors": [
+            { "parameter": "load_torque_nm", "levels": [-20.0, 20.0] },
+            { "parameter": "mu_scale", "levels": [0.95, 1.05] },
+            { "parameter": "main_pressure_bar", "levels": [-1.0, 1.0] }
+        ]
+    });
+}
+
+#[test]
+fn an_outer_array_of_noise_levels_gives_one_condition_per_row() {
+    let dir = temp_dir("outer");
+    let p = noisy(&dir, "outer.json", outer);
+    let r: Value = serde_json::from_str(&ok(&["run", &p, "--format", "json"])).unwrap();
+    let conditions = r["noise_conditions"].as_array().unwrap();
+    // L4's rows 111, 122, 212, 221 at the factors' levels.
+    let draws: Vec<Value> = conditions.iter().map(|c| c["draws"].clone()).collect();
+    assert_eq!(
+        draws,
+        [
+            json!([-20.0, 0.95, -1.0]),
+            json!([-20.0, 1.05, 1.0]),
+            json!([20.0, 0.95, 1.0]),
+            json!([20.0, 1.05, -1.0])
+        ]
+    );
+    assert_eq!(conditions[2]["operating"]["load_torque_nm"], 120.0);
+    assert_eq!(conditions[0]["operating"]["main_pressure_bar"], 39.0);
+    let rep = &r["analysis"]["indices"][3]["replicated"];
+    assert_eq!(rep["replicates"][0].as_array().unwrap().len(), 4);
+    assert_eq!(r["confirmation"]["indices"][3]["verdict"]["replicates"], 4);
+    let table = ok(&["run", &p]);
+    assert!(
+        table.contains("the 4 rows of the outer array L4: load_torque_nm on column 1 at -20, 20; mu_scale on column 2 at 0.95, 1.05; main_pressure_bar on column 3 at -1, 1"),
+        "{table}"
+    );
+
+    let cases: [Case; 4] = [
+        (
+            "levels.json",
+            |v| v["noise"]["factors"][0]["levels"] = json!([1, 2, 3]),
+            "levels.json: noise.factors[0].levels: 3 levels, but column 1 of L4(2^3) has 2",
+        ),
+        (
+            "array.json",
+            |v| v["noise"]["array"] = json!("L5"),
+            "array.json: noise.array: unknown orthogonal array \"L5\"",
+        ),
+        (
+            "scale.json",
+            |v| v["noise"]["factors"][1]["levels"] = json!([0, 1]),
+            "scale.json: noise.factors[1].levels[0]: 0 is not a finite number > 0 (a factor)",
+        ),
+        (
+            "field.json",
+            |v| v["noise"]["factors"][0]["distribution"] = json!({"normal": {"mean": 0, "sd": 1}}),
+            "field.json: noise: factors[0].distribution: unknown field `distribution`",
+        ),
+    ];
+    for (name, edit, expect) in cases {
+        let p = noisy(&dir, name, |v| {
+            outer(v);
+            edit(v);
+        });
+        input_error(&["check", &p], expect);
+    }
 }
