@@ -307,11 +307,11 @@ fn check_noise(
     };
     let bad = |place: &str, msg: String| bad(origin, place, msg);
     let conditions = match n {
-        super::DesignNoise::Drawn(n) => {
+        super::noise::DesignNoise::Drawn(n) => {
             noise::check(n, "noise", &bad)?;
             n.replicates
         }
-        super::DesignNoise::Outer(o) => check_outer(o, &bad)?,
+        super::noise::DesignNoise::Outer(o) => check_outer(o, &bad)?,
     };
     for (f, (p, clutches, bodies)) in n.selectors().into_iter().enumerate() {
         noise::check_selector(
@@ -340,7 +340,7 @@ fn check_noise(
 /// many finite levels as the column has (a scale's above 0), and at least
 /// two conditions. Returns the number of conditions (the array's runs).
 fn check_outer(
-    o: &super::OuterArray,
+    o: &super::noise::OuterArray,
     bad: &impl Fn(&str, String) -> anyhow::Error,
 ) -> anyhow::Result<usize> {
     let array = crate::input::array::named(&o.array).map_err(|e| bad("noise.array", e))?;
