@@ -145,6 +145,7 @@ pub fn effects_svg(loaded: &Loaded, a: &AnalyzeReport) -> anyhow::Result<String>
         .map(|ix| MainEffects {
             index: format!("index {}{}", ix.name, unit(&ix.name)),
             mean: ix.mean,
+            y_label: "K (level mean)".into(),
             factors: ix
                 .columns
                 .iter()

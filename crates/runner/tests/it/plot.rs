@@ -5,8 +5,8 @@
 //! a look (`example_plots_render`).
 
 use hmcvt_runner::render::plot::{
-    FactorEffect, MainEffects, Marker, Panel, PlotError, Series, main_effects_plot, time_plot,
-    time_plot_with_markers,
+    FactorEffect, MainEffects, Marker, Panel, PlotError, Series, level_plot, main_effects_plot,
+    time_plot, time_plot_with_markers,
 };
 
 const SIZE: (u32, u32) = (1000, 760);
@@ -113,6 +113,7 @@ fn effects() -> Vec<MainEffects> {
     let ix = |index: &str, mean: f64, ks: [[f64; 3]; 3]| MainEffects {
         index: index.into(),
         mean,
+        y_label: "K (level mean)".into(),
         factors: ["A (C1,C3)", "B (C2,C4)", "C (C6,C7)"]
             .iter()
             .zip(ks)
@@ -416,6 +417,7 @@ fn awkward_but_valid_input_renders() {
     let flat = vec![MainEffects {
         index: "flat".into(),
         mean: 0.0,
+        y_label: "K (level mean)".into(),
         factors: vec![FactorEffect {
             label: "A".into(),
             k: vec![0.0],
@@ -426,6 +428,7 @@ fn awkward_but_valid_input_renders() {
         .map(|i| MainEffects {
             index: format!("index {i}"),
             mean: 1.0,
+            y_label: "K (level mean)".into(),
             factors: vec![FactorEffect {
                 label: "a factor label far too long for its two levels".into(),
                 k: vec![1.0, 2.0],
@@ -459,4 +462,47 @@ fn example_plots_render() {
         std::fs::write(dir.join("shift.svg"), &time).expect("write");
         std::fs::write(dir.join("main-effects.svg"), &effects).expect("write");
     }
+}
+
+/// A title longer than the canvas wraps onto lines that fit it (0.6 em per
+/// character at 16 px, 12 px margins), in the stacked and the main-effects
+/// plots alike; a title that fits stays one line.
+#[test]
+fn long_titles_wrap_instead_of_leaving_the_canvas() {
+    let long = "F2(N) → F3(P): planetary clutches C1–C4 in an L27 with the interactions C1×C2 and C1×C3: interactions";
+    let levels: Vec<String> = ["1", "2", "3"].map(String::from).to_vec();
+    let panels = vec![Panel {
+        title: "p".into(),
+        y_label: "y".into(),
+        series: vec![Series {
+            name: "A1".into(),
+            points: vec![(1.0, 10.0), (2.0, 30.0), (3.0, 20.0)],
+        }],
+    }];
+    let stacked = texts(&level_plot(long, "level", &levels, &panels, (900, 400)).unwrap());
+    let effects = texts(&main_effects_plot(long, &effects(), (900, 760)).unwrap());
+    for t in [&stacked, &effects] {
+        let lines: Vec<&String> = t
+            .iter()
+            .filter(|l| l.chars().count() > 8 && long.contains(l.as_str()))
+            .collect();
+        assert!(lines.len() >= 2, "{t:?}");
+        for l in &lines {
+            assert!(l.chars().count() as f64 * 0.6 * 16.0 <= 900.0 - 24.0, "{l}");
+        }
+        let joined: Vec<&str> = lines.iter().map(|l| l.as_str()).collect();
+        assert_eq!(joined.join(" "), long);
+    }
+    let short = texts(&level_plot("short", "level", &levels, &panels, (900, 400)).unwrap());
+    assert_eq!(short.iter().filter(|t| *t == "short").count(), 1);
+    // A level axis has a tick per level and no other.
+    for l in ["1", "2", "3"] {
+        assert!(stacked.iter().any(|t| t == l), "{stacked:?}");
+    }
+    assert!(
+        !stacked
+            .iter()
+            .any(|t| ["1.5", "1.50", "2.5", "2.50"].contains(&t.as_str())),
+        "{stacked:?}"
+    );
 }

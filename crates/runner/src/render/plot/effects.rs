@@ -5,10 +5,14 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axis::{Axis, padded_range, significant};
 use super::figure::{MainEffects, PlotError, backend, check_canvas, check_value};
-use super::style::{AXIS, GRID, INK, MUTED, bold, clean, colour, fit, text, text_width, wrap};
+use super::style::{
+    AXIS, GRID, INK, MUTED, bold, clean, colour, fit, text, text_width, title_lines, wrap,
+};
 
 const MARGIN: u32 = 12;
 const TITLE_H: u32 = 34;
+/// Height of each further line of a wrapped title.
+const TITLE_LINE_H: u32 = 20;
 /// Gaps between grid cells.
 const GAP_X: u32 = 24;
 const GAP_Y: u32 = 14;
@@ -61,10 +65,11 @@ pub fn main_effects_plot(
     let n = indices.len() as u32;
     let cols = (f64::from(n).sqrt().ceil() as u32).max(1);
     let rows = n.div_ceil(cols);
-    let title_h = if title.trim().is_empty() {
-        MARGIN
-    } else {
-        TITLE_H
+    // A long title wraps instead of running off both sides.
+    let title_lines = title_lines(title, TITLE_PX, size.0, MARGIN);
+    let title_h = match title_lines.len() {
+        0 => MARGIN,
+        k => TITLE_H + (k as u32 - 1) * TITLE_LINE_H,
     };
     let units = indices
         .iter()
@@ -94,11 +99,12 @@ pub fn main_effects_plot(
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(backend)?;
-        if !title.trim().is_empty() {
-            let style = bold(TITLE_PX)
-                .color(&INK)
-                .pos(Pos::new(HPos::Center, VPos::Top));
-            root.draw(&Text::new(clean(title), ((w / 2) as i32, 10), style))
+        let style = bold(TITLE_PX)
+            .color(&INK)
+            .pos(Pos::new(HPos::Center, VPos::Top));
+        for (k, line) in title_lines.iter().enumerate() {
+            let y = 10 + (k as u32 * TITLE_LINE_H) as i32;
+            root.draw(&Text::new(line.clone(), ((w / 2) as i32, y), style.clone()))
                 .map_err(backend)?;
         }
         for (i, index) in indices.iter().enumerate() {
@@ -261,7 +267,7 @@ fn draw_cell(
         .label_style(text(TICK_PX))
         .axis_desc_style(text(DESC_PX))
         .set_all_tick_mark_size(4)
-        .y_desc("K (level mean)")
+        .y_desc(clean(&index.y_label))
         .draw()
         .map_err(backend)?;
 

@@ -61,6 +61,8 @@ pub struct MainEffects {
     pub index: String,
     /// The grand mean of the index over all runs (the dashed line).
     pub mean: f64,
+    /// The y axis' label, e.g. `K (level mean)`.
+    pub y_label: String,
     /// The factors, drawn left to right in this order.
     pub factors: Vec<FactorEffect>,
 }

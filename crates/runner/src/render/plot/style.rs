@@ -115,6 +115,22 @@ pub(crate) fn wrap(s: &str, px: f64, width: f64, max_lines: usize) -> Vec<String
     lines
 }
 
+/// The lines of a figure's title on a canvas `w` pixels wide with `margin`
+/// on each side, in a `px` font: the title as it is when it fits, else
+/// wrapped onto at most three lines (none for an empty title).
+pub(crate) fn title_lines(title: &str, px: f64, w: u32, margin: u32) -> Vec<String> {
+    if title.trim().is_empty() {
+        return Vec::new();
+    }
+    let one = clean(title);
+    let room = f64::from(w.saturating_sub(2 * margin));
+    if text_width(&one, px) <= room {
+        vec![one]
+    } else {
+        wrap(&one, px, room, 3)
+    }
+}
+
 /// `s` with every character that XML 1.0 forbids, and every other control
 /// character, replaced by a space, so labels cannot break the SVG.
 pub(crate) fn clean(s: &str) -> String {

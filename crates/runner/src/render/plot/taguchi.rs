@@ -69,8 +69,9 @@ pub fn sn_effects_svg(title: &str, a: &AnalyzeReport) -> anyhow::Result<Option<S
         .filter_map(|ix| {
             let r = ix.replicated.as_ref()?;
             Some(MainEffects {
-                index: format!("S/N of index {} (dB, {})", ix.name, r.sn),
+                index: format!("S/N ratio of {} (dB)", ix.name),
                 mean: r.sn_mean,
+                y_label: "mean S/N ratio (dB)".into(),
                 factors: r
                     .sn_table
                     .rows

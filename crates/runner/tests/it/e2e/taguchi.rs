@@ -269,7 +269,7 @@ fn analyze_takes_columns_interactions_replicates_and_a_confirmation() {
     ok(&with_plots);
     for (f, expect) in [
         ("interactions.svg", "A×B"),
-        ("sn-effects.svg", "S/N of index I"),
+        ("sn-effects.svg", "S/N ratio of I (dB)"),
     ] {
         let svg = std::fs::read_to_string(dir.join(f)).unwrap();
         assert!(svg.starts_with("<svg") && svg.contains(expect), "{f}");

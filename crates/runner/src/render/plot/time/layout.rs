@@ -2,7 +2,7 @@
 //! rows of the marker labels.
 
 use super::super::figure::{Marker, Panel, PlotError, check_canvas};
-use super::super::style::{clean, text_width, wrap};
+use super::super::style::{clean, text_width, title_lines};
 
 /// Outer margin.
 pub(super) const MARGIN: u32 = 12;
@@ -10,8 +10,6 @@ pub(super) const MARGIN: u32 = 12;
 pub(super) const TITLE_H: u32 = 34;
 /// Height of each further line of a wrapped title.
 pub(super) const TITLE_LINE_H: u32 = 20;
-/// Most lines of a title.
-const TITLE_LINES: usize = 3;
 /// Height of one row of marker labels.
 pub(super) const MARKER_ROW_H: u32 = 15;
 /// At most this many rows of marker labels.
@@ -98,17 +96,7 @@ impl Layout {
         (x_lo, x_hi): (f64, f64),
     ) -> Result<Self, PlotError> {
         let n = u32::try_from(panels.len()).unwrap_or(u32::MAX);
-        let title_lines = if title.trim().is_empty() {
-            Vec::new()
-        } else {
-            let one = clean(title);
-            let room = f64::from(w.saturating_sub(2 * MARGIN));
-            if text_width(&one, TITLE_PX) <= room {
-                vec![one]
-            } else {
-                wrap(&one, TITLE_PX, room, TITLE_LINES)
-            }
-        };
+        let title_lines = title_lines(title, TITLE_PX, w, MARGIN);
         let title_h = match title_lines.len() {
             0 => MARGIN,
             k => TITLE_H + (k as u32 - 1) * TITLE_LINE_H,
