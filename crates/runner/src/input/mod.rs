@@ -10,6 +10,7 @@ pub(crate) mod fnv;
 pub(crate) mod json;
 pub mod kind;
 pub(crate) mod limits;
+pub mod noise;
 pub mod published;
 pub mod responses;
 pub mod sweep;

@@ -19,7 +19,16 @@ pub fn header_lines(a: &AnalyzeReport) -> Vec<String> {
         .iter()
         .map(|i| format!("{}={}", i.name, i.weight))
         .collect();
-    vec![
+    let sn: Vec<String> = a
+        .indices
+        .iter()
+        .filter_map(|i| {
+            i.replicated
+                .as_ref()
+                .map(|r| format!("{} {}", i.name, r.sn))
+        })
+        .collect();
+    let mut lines = vec![
         format!(
             "{} — {} runs; K {}; reduced schemes: {}",
             a.array.name,
@@ -52,5 +61,28 @@ pub fn header_lines(a: &AnalyzeReport) -> Vec<String> {
             },
             weights.join(", ")
         ),
-    ]
+        format!(
+            "ANOVA pooling ({}): {}",
+            match a.options.pooling_from {
+                SettingSource::CommandLine => "--pooling",
+                SettingSource::Design => "from the design",
+                SettingSource::Default =>
+                    "the default, none; \"pooling\" in a design or --pooling sets it",
+            },
+            match a.options.pooling.as_str() {
+                "below_error_mean_square" =>
+                    "below_error_mean_square, a factor whose mean square is below the error's joins the error (Taguchi's rule)",
+                "smallest_until_half" =>
+                    "smallest_until_half, the smallest factors join the error while it has at most half the degrees of freedom (Roy's rule)",
+                _ => "none, the error is the blank and unassigned columns",
+            }
+        ),
+    ];
+    if !sn.is_empty() {
+        lines.push(format!(
+            "S/N ratios (of each replicated index, by its goal unless analyze --sn sets it): {}",
+            sn.join(", ")
+        ));
+    }
+    lines
 }

@@ -9,6 +9,7 @@ mod taguchi_args;
 
 pub(crate) use analysis::{run, run_from};
 pub(crate) use request::{Request, Sources};
+pub(crate) use taguchi_args::Replicated;
 
 use args::{AnalyzeArgs, AnalyzeFormat};
 
@@ -33,7 +34,7 @@ fn write_plots(
     dir: &std::path::Path,
     report: &crate::contract::analyze::AnalyzeReport,
 ) -> anyhow::Result<()> {
-    use crate::render::svg_taguchi::{interactions_svg, sn_effects_svg};
+    use crate::render::plot::taguchi::{interactions_svg, sn_effects_svg};
     let title = "hmcvt analyze";
     let files = [
         ("interactions.svg", interactions_svg(title, report)?),

@@ -4,8 +4,6 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
-use super::design::Missing;
-
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum RunFormat {
     Table,
@@ -39,8 +37,22 @@ pub struct RunArgs {
     /// Treatment of failed runs of an orthogonal array.
     #[arg(long, value_enum, default_value_t = Missing::Skip)]
     pub missing: Missing,
+    /// ANOVA pooling rule, instead of the design's `pooling` (default:
+    /// none; the report header says which).
+    #[arg(long, value_enum)]
+    pub pooling: Option<crate::commands::analyze::args::PoolingArg>,
     /// Run on this transmission file instead of the design's (e.g. a
     /// calibrated one, `designs/hmcvt-calibrated.json`).
     #[arg(long)]
     pub transmission: Option<PathBuf>,
+}
+
+/// What to do with a failed run of an orthogonal array (`--missing`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Missing {
+    /// A failed run leaves the array unanalysed.
+    #[default]
+    Skip,
+    /// Substitute the mean of the successful runs for a failed run.
+    Mean,
 }

@@ -4,9 +4,11 @@
 use hmcvt_doe::{Goal, RangeOptions, Reduction};
 use hmcvt_sim::Outcome;
 
+pub use super::args::Missing;
 use super::confirmation::confirm;
 use super::figures::{commands, figures, quantity};
-use super::parallel::{options_of, simulate_all};
+use super::noise;
+use super::parallel::options_of;
 use super::ranking::rank;
 use super::side_by_side;
 use crate::commands::analyze::{self, Request};
@@ -18,16 +20,6 @@ use crate::error::input;
 use crate::input::design::Loaded;
 use crate::input::responses::Responses;
 
-/// What to do with a failed run of an orthogonal array (`--missing`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum Missing {
-    /// A failed run leaves the array unanalysed.
-    #[default]
-    Skip,
-    /// Substitute the mean of the successful runs for a failed run.
-    Mean,
-}
-
 /// How to run a design.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunConfig {
@@ -37,6 +29,8 @@ pub struct RunConfig {
     pub trace_rate_hz: Option<f64>,
     /// Failed-run treatment.
     pub missing: Missing,
+    /// The ANOVA pooling rule, instead of the design's (`--pooling`).
+    pub pooling: Option<hmcvt_doe::Pooling>,
 }
 
 /// A design's report with the outcomes it was made from (for traces and plots).
@@ -53,41 +47,33 @@ pub struct DesignRun {
 pub fn run_design(loaded: &Loaded, cfg: &RunConfig) -> anyhow::Result<DesignRun> {
     let d = &loaded.design;
     let options = options_of(loaded, cfg.trace_rate_hz);
-    let outcomes = simulate_all(loaded, &loaded.runs, &options, cfg.jobs)?;
+    let conditions = noise::conditions(loaded)?;
+    let mut by_condition = noise::simulate(loaded, &conditions, &loaded.runs, &options, cfg.jobs)?;
     let mut warnings = Vec::new();
-    let records: Vec<RunRecord> = loaded
-        .runs
-        .iter()
-        .zip(&outcomes)
-        .map(|(plan, o)| {
-            let (status, error, responses, figs) = match o {
-                Ok(o) => (
-                    RunStatus::Ok,
-                    None,
-                    d.indices
-                        .iter()
-                        .map(|ix| quantity(o, ix.quantity))
-                        .collect(),
-                    Some(figures(o)),
-                ),
-                Err(e) => (
-                    RunStatus::Failed,
-                    Some(e.clone()),
-                    vec![None; d.indices.len()],
-                    None,
-                ),
-            };
-            RunRecord {
-                run: plan.run,
-                levels: plan.levels.clone(),
-                commands: commands(plan),
-                status,
-                error,
-                responses,
-                figures: figs,
-            }
-        })
-        .collect();
+    let records: Vec<RunRecord> = if conditions.is_empty() {
+        loaded
+            .runs
+            .iter()
+            .zip(&by_condition[0])
+            .map(|(plan, o)| record(loaded, plan, o))
+            .collect()
+    } else {
+        loaded
+            .runs
+            .iter()
+            .enumerate()
+            .map(|(k, plan)| {
+                let per: Vec<_> = by_condition.iter().map(|row| &row[k]).collect();
+                noise::record(plan, &d.indices, &per, commands(plan))
+            })
+            .collect()
+    };
+    if !conditions.is_empty() {
+        warnings.extend(noise::sn_mismatch(&d.indices));
+        warnings.extend(noise::unreached(&records, &d.indices));
+    }
+    // The traces and plots show the design's own runs, or noise condition 1's.
+    let outcomes = by_condition.swap_remove(0);
     let same_schedule = crate::input::design::same_schedules(&loaded.runs);
     warnings.extend(same_schedule.iter().map(|g| g.warning()));
     if let Some(w) = failed_runs(loaded, &records, cfg.missing) {
@@ -105,18 +91,19 @@ pub fn run_design(loaded: &Loaded, cfg: &RunConfig) -> anyhow::Result<DesignRun>
         }
     }
 
-    let analysis = analyse(loaded, &records, cfg.missing, &mut warnings)?;
+    let analysis = analyse(loaded, &records, cfg, &mut warnings)?;
     let ranking = rank(loaded, &records);
     let (confirmation, confirmation_outcome) = match &analysis {
         Some(a) => {
-            let req = request(
+            let req = request_with(
                 loaded,
                 Responses {
                     names: a.indices.iter().map(|ix| ix.name.clone()).collect(),
                     values: a.indices.iter().map(|ix| ix.responses.clone()).collect(),
                 },
+                cfg.pooling,
             );
-            let (c, o) = confirm(loaded, a, &records, &options, &req)?;
+            let (c, o) = confirm(loaded, &conditions, a, &records, &options, &req)?;
             (Some(c), Some(o))
         }
         None => (None, None),
@@ -138,6 +125,7 @@ pub fn run_design(loaded: &Loaded, cfg: &RunConfig) -> anyhow::Result<DesignRun>
         confirmation,
         published,
         same_schedule,
+        noise_conditions: conditions.iter().map(|(c, _)| c.clone()).collect(),
         warnings,
     };
     Ok(DesignRun {
@@ -147,12 +135,50 @@ pub fn run_design(loaded: &Loaded, cfg: &RunConfig) -> anyhow::Result<DesignRun>
     })
 }
 
+/// The record of a run simulated once.
+fn record(
+    loaded: &Loaded,
+    plan: &crate::input::design::RunPlan,
+    o: &Result<Outcome, String>,
+) -> RunRecord {
+    let d = &loaded.design;
+    let (status, error, responses, figs) = match o {
+        Ok(o) => (
+            RunStatus::Ok,
+            None,
+            d.indices
+                .iter()
+                .map(|ix| quantity(o, ix.quantity))
+                .collect(),
+            Some(figures(o)),
+        ),
+        Err(e) => (
+            RunStatus::Failed,
+            Some(e.clone()),
+            vec![None; d.indices.len()],
+            None,
+        ),
+    };
+    RunRecord {
+        run: plan.run,
+        levels: plan.levels.clone(),
+        commands: commands(plan),
+        status,
+        error,
+        responses,
+        figures: figs,
+        noise: Vec::new(),
+        sn: Vec::new(),
+    }
+}
+
 fn analyse(
     loaded: &Loaded,
     records: &[RunRecord],
-    missing: Missing,
+    cfg: &RunConfig,
     warnings: &mut Vec<String>,
 ) -> anyhow::Result<Option<AnalyzeReport>> {
+    let missing = cfg.missing;
     let d = &loaded.design;
     let failed = records
         .iter()
@@ -187,11 +213,18 @@ fn analyse(
                 }
                 Missing::Mean => {
                     let m = known.iter().sum::<f64>() / known.len() as f64;
-                    warnings.push(format!(
-                        "index {}: {} missing run values replaced by the mean of the others ({m:.4})",
-                        ix.name,
-                        col.len() - known.len()
-                    ));
+                    let missing_runs = col.len() - known.len();
+                    warnings.push(if d.noise.is_some() {
+                        format!(
+                            "index {}: {missing_runs} missing run values replaced, under each noise condition, by the mean of the other runs under it",
+                            ix.name
+                        )
+                    } else {
+                        format!(
+                            "index {}: {missing_runs} missing run values replaced by the mean of the others ({m:.4})",
+                            ix.name
+                        )
+                    });
                     values.push(col.iter().map(|v| v.unwrap_or(m)).collect());
                     continue;
                 }
@@ -199,13 +232,32 @@ fn analyse(
         }
         values.push(known);
     }
-    let req = request(
+    let mut req = request_with(
         loaded,
         Responses {
             names: d.indices.iter().map(|i| i.name.clone()).collect(),
             values,
         },
+        cfg.pooling,
     );
+    if d.noise.is_some() {
+        // The replicates: each run under every noise condition; the index's
+        // values are their per-run means.
+        req.replicates = Vec::with_capacity(d.indices.len());
+        for (i, ix) in d.indices.iter().enumerate() {
+            let Some(table) = noise::tables(records, i, missing) else {
+                return Ok(None);
+            };
+            req.responses.values[i] = table
+                .iter()
+                .map(|v| v.iter().sum::<f64>() / v.len() as f64)
+                .collect();
+            req.replicates.push(Some(analyze::Replicated {
+                sn: ix.sn_kind(),
+                values: table,
+            }));
+        }
+    }
     analyze::run(&req)
         .map(Some)
         .map_err(|e| input(format!("{}: {e}", loaded.origin)))
@@ -251,8 +303,17 @@ pub fn all_failed(r: &RunReport) -> bool {
 
 /// The analysis request of a design over `responses` (one column per design
 /// index): the design's array, columns, goals, weights and level times, K
-/// exact, the default reduction, no pooling.
+/// exact, the default reduction, the design's pooling rule (default none).
 pub fn request(loaded: &Loaded, responses: Responses) -> Request {
+    request_with(loaded, responses, None)
+}
+
+/// [`request`] with `pooling` instead of the design's rule, when given.
+fn request_with(
+    loaded: &Loaded,
+    responses: Responses,
+    pooling: Option<hmcvt_doe::Pooling>,
+) -> Request {
     let d = &loaded.design;
     Request {
         array: loaded.array.clone(),
@@ -260,14 +321,14 @@ pub fn request(loaded: &Loaded, responses: Responses) -> Request {
         responses,
         goals: d.indices.iter().map(|i| i.goal).collect(),
         weights: d.indices.iter().map(|i| i.weight).collect(),
-        sources: analyze::Sources::DESIGN,
+        sources: analyze::Sources::design(d.pooling, pooling),
         level_times: Some(d.factors.iter().map(|f| f.level_times_s.clone()).collect()),
         options: RangeOptions {
             goal: Goal::SmallerIsBetter,
             round_k: None,
             reduction: Reduction::HalfOfLargest,
         },
-        pooling: hmcvt_doe::Pooling::None,
+        pooling: pooling.or(d.pooling).unwrap_or_default(),
         published: None,
         interactions: loaded.interactions.clone(),
         replicates: Vec::new(),

@@ -56,6 +56,23 @@ pub struct Design {
     pub first_command_s: Option<f64>,
     /// The indices analysed, in report order.
     pub indices: Vec<IndexSpec>,
+    /// The ANOVA pooling rule: `none` (the default: the error is the blank
+    /// and unassigned columns), `below_error_mean_square` (Taguchi's:
+    /// factors whose mean square is below the error's join it, from the
+    /// smallest) or `smallest_until_half` (Roy's). A saturated array (no
+    /// free column, like the study's L9s) gets a confidence interval only
+    /// with pooling (docs/taguchi.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pooling: Option<hmcvt_doe::Pooling>,
+    /// Noise conditions: drawn with the sweep's noise factors (`{"seed",
+    /// "replicates", "factors"}`), or the rows of an outer orthogonal array
+    /// (`{"array": "L4", "factors": [{"parameter", "levels"}]}`). Every run
+    /// is simulated under each; each index's response of a run is their
+    /// mean, with an S/N ratio over them (docs/taguchi.md). Without it every
+    /// run is simulated once: the model is deterministic, so plain
+    /// replicates would be identical.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise: Option<super::noise::DesignNoise>,
     /// A run ends at the latest this long after its last command, s (it
     /// ends earlier once settled). Default: the simulator's.
     #[serde(default)]
@@ -180,6 +197,24 @@ pub struct IndexSpec {
     /// Weight in the comprehensive balance.
     #[serde(default = "one")]
     pub weight: f64,
+    /// With `noise`: the S/N ratio over the noise conditions. Default: the
+    /// goal's (`smaller_is_better`, `larger_is_better`, `nominal_is_best`);
+    /// `nominal_is_best_variance` (−10·log10 s²) for a nominal target of 0
+    /// or values of both signs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sn: Option<hmcvt_doe::SnKind>,
+}
+
+impl IndexSpec {
+    /// The S/N formula of this index: its own, or its goal's.
+    pub fn sn_kind(&self) -> hmcvt_doe::SnKind {
+        use hmcvt_doe::{Goal, SnKind};
+        self.sn.unwrap_or(match self.goal {
+            Goal::SmallerIsBetter => SnKind::SmallerIsBetter,
+            Goal::LargerIsBetter => SnKind::LargerIsBetter,
+            Goal::NominalIsBest { .. } => SnKind::NominalIsBest,
+        })
+    }
 }
 
 fn one() -> f64 {

@@ -32,6 +32,7 @@ pub(super) fn validate(
     check_factors(&design, origin)?;
     check_indices(&design, origin)?;
     let (array, orthogonal) = array_of(&design, origin)?;
+    check_noise(&design, origin, &transmission, array.runs())?;
     let (columns, interactions, runs) = runs_of(&design, origin, &transmission, &array)?;
     if let Some(p) = &design.published {
         check_published(p, array.runs(), origin)?;
@@ -283,4 +284,107 @@ pub(crate) fn is_file_name(name: &str) -> bool {
         && name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+}
+
+/// The noise block: the sweep's checks, names known to the transmission,
+/// and at most [`crate::input::noise::MAX_SIMULATIONS`] simulations.
+fn check_noise(
+    design: &Design,
+    origin: &str,
+    transmission: &Transmission,
+    runs: usize,
+) -> anyhow::Result<()> {
+    use crate::input::noise;
+    let Some(n) = &design.noise else {
+        if let Some(i) = design.indices.iter().position(|ix| ix.sn.is_some()) {
+            return Err(bad(
+                origin,
+                &format!("indices[{i}].sn"),
+                "an S/N ratio needs replicates: declare \"noise\" (the model is deterministic, so runs without noise do not vary)".into(),
+            ));
+        }
+        return Ok(());
+    };
+    let bad = |place: &str, msg: String| bad(origin, place, msg);
+    let conditions = match n {
+        super::noise::DesignNoise::Drawn(n) => {
+            noise::check(n, "noise", &bad)?;
+            n.replicates
+        }
+        super::noise::DesignNoise::Outer(o) => check_outer(o, &bad)?,
+    };
+    for (f, (p, clutches, bodies)) in n.selectors().into_iter().enumerate() {
+        noise::check_selector(
+            &format!("noise.factors[{f}]"),
+            p,
+            clutches,
+            bodies,
+            transmission,
+            &bad,
+        )?;
+    }
+    let total = (runs as u64).saturating_mul(conditions as u64);
+    if total > noise::MAX_SIMULATIONS {
+        return Err(bad(
+            "noise.replicates",
+            format!(
+                "{total} simulations (noise conditions × runs), at most {}",
+                noise::MAX_SIMULATIONS
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// An outer array: a catalogued array, at most one factor per column, as
+/// many finite levels as the column has (a scale's above 0), and at least
+/// two conditions. Returns the number of conditions (the array's runs).
+fn check_outer(
+    o: &super::noise::OuterArray,
+    bad: &impl Fn(&str, String) -> anyhow::Error,
+) -> anyhow::Result<usize> {
+    let array = crate::input::array::named(&o.array).map_err(|e| bad("noise.array", e))?;
+    if o.factors.is_empty() {
+        return Err(bad("noise.factors", "no noise factor".into()));
+    }
+    if o.factors.len() > array.columns() {
+        return Err(bad(
+            "noise.factors",
+            format!(
+                "{} noise factors, but {} has {} columns",
+                o.factors.len(),
+                array.name(),
+                array.columns()
+            ),
+        ));
+    }
+    for (k, f) in o.factors.iter().enumerate() {
+        let want = array.level_count(k).unwrap_or_default();
+        let place = format!("noise.factors[{k}].levels");
+        if f.levels.len() != want {
+            return Err(bad(
+                &place,
+                format!(
+                    "{} levels, but column {} of {} has {want}",
+                    f.levels.len(),
+                    k + 1,
+                    array.name()
+                ),
+            ));
+        }
+        for (j, &v) in f.levels.iter().enumerate() {
+            let scale = !f.parameter.is_condition();
+            if !v.is_finite() || (scale && v <= 0.0) {
+                return Err(bad(
+                    &format!("{place}[{j}]"),
+                    format!(
+                        "{} is not a finite number{}",
+                        crate::error::num(v),
+                        if scale { " > 0 (a factor)" } else { "" }
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(array.runs())
 }

@@ -61,6 +61,8 @@ pub struct MainEffects {
     pub index: String,
     /// The grand mean of the index over all runs (the dashed line).
     pub mean: f64,
+    /// The y axis' label, e.g. `K (level mean)`.
+    pub y_label: String,
     /// The factors, drawn left to right in this order.
     pub factors: Vec<FactorEffect>,
 }
@@ -87,6 +89,15 @@ pub enum PlotError {
         location: String,
         /// The limit, [`MAX_ABS_VALUE`].
         max: f64,
+    },
+    /// A point of a level axis ([`crate::render::plot::level_plot`]) whose
+    /// x is not a level's position 1, 2, …, `levels`.
+    #[error("{location}: x is not one of the levels 1 to {levels}")]
+    NotALevel {
+        /// Panel, series and point, with the offending x.
+        location: String,
+        /// The number of levels.
+        levels: usize,
     },
     /// The canvas cannot hold the layout (zero size included).
     #[error(

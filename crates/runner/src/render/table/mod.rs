@@ -8,6 +8,7 @@ pub mod analyze;
 pub mod calibration;
 pub mod continuous;
 pub mod indices;
+pub mod noise;
 pub mod run;
 pub mod sweep;
 pub mod taguchi;
