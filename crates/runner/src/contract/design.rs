@@ -10,7 +10,7 @@ use schemars::JsonSchema;
 use serde::Serialize;
 
 use crate::input::design::continuous::{ContinuousPublished, LoadedContinuous};
-use crate::input::design::{FactorSpec, FixedCommand, IndexSpec, Loaded, ShiftSpec, SolverSpec};
+use crate::input::design::{DesignNoise, FactorSpec, FixedCommand, IndexSpec, Loaded, ShiftSpec, SolverSpec};
 
 /// The design of a report.
 #[derive(Debug, Clone, Serialize, JsonSchema)]
@@ -42,6 +42,12 @@ pub struct DesignSummary {
     pub first_command_s: Option<f64>,
     /// The indices analysed, in report order, with goals and weights.
     pub indices: Vec<IndexSpec>,
+    /// The design's ANOVA pooling rule (`null`: none asked; the analysis
+    /// states the rule it used and who set it).
+    pub pooling: Option<hmcvt_doe::Pooling>,
+    /// The design's noise, as written (the drawn conditions are the report's
+    /// `noise_conditions`).
+    pub noise: Option<DesignNoise>,
     /// A run ends at the latest this long after its last command, s (`null`:
     /// the simulator's default).
     pub horizon_after_last_command_s: Option<f64>,
@@ -92,6 +98,8 @@ impl From<&Loaded> for DesignSummary {
             fixed: d.fixed.clone(),
             first_command_s: d.first_command_s,
             indices: d.indices.clone(),
+            pooling: d.pooling,
+            noise: d.noise.clone(),
             horizon_after_last_command_s: d.horizon_after_last_command_s,
             solver: d.solver,
             published_source: d.published.as_ref().map(|p| p.source.clone()),
