@@ -223,6 +223,32 @@ impl PhaseSystem<'_> {
         te
     }
 
+    /// What a sample of the index grid needs at `(t, y)`: the clutches'
+    /// slip powers (W) into `fric` and the transducer's torque, N·m — the
+    /// values of [`PhaseSystem::forces_into`] and
+    /// [`PhaseSystem::measured_torque_at`], bit for bit. With the
+    /// transducer in a compliance the torque is that element's alone, so
+    /// only the clutches' torques are computed (no engine, pump, motor,
+    /// load or compliance torques: the sampling hot path).
+    #[inline]
+    pub fn sample_into(&self, t: f64, y: &[f64], fric: &mut [f64]) -> f64 {
+        let m = self.model;
+        let n = m.n_bodies();
+        if let Transducer::Compliance(_) = m.transducer {
+            let w = &y[..n];
+            for (i, (c, fi)) in m.clutches.iter().zip(fric.iter_mut()).enumerate() {
+                *fi = match self.clutch_torque(i, c, t, w) {
+                    Some((tc, slip)) => -tc * slip,
+                    None => 0.0,
+                };
+            }
+            return self.measured_torque_at(y, &[]);
+        }
+        let mut tau = [0.0; MAX_BODIES];
+        self.forces_into(t, y, Some(fric), 1.0, &mut tau[..n]);
+        self.measured_torque_at(y, &tau[..n])
+    }
+
     /// Torque on member A of clutch `i` (`c`) and its slip, `None` when
     /// locked (its torque is a constraint torque).
     #[inline(always)]

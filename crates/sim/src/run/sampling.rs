@@ -15,7 +15,7 @@ use crate::integrate::DenseStep;
 use crate::model::Model;
 use crate::options::SimOptions;
 use crate::pressure::PressureProfile;
-use crate::system::{Layout, MAX_BODIES, PhaseSystem};
+use crate::system::{Layout, PhaseSystem};
 use crate::trace::{Trace, TraceRow};
 use std::ops::Range;
 
@@ -126,17 +126,13 @@ impl<'a> Sampler<'a> {
     /// window.
     fn sample(&mut self, ts: f64, ys: &[f64], sys: &PhaseSystem<'_>) -> bool {
         let model = self.model;
-        let n = self.lay.n;
         let in_window = self
             .windows
             .iter()
             .any(|w| ts >= w.settings.window_start_s - 1e-9 && ts <= w.t_end + 1e-9);
         let out = ys[model.output];
         let torque = if in_window {
-            let mut tau = [0.0; MAX_BODIES];
-            sys.forces_into(ts, ys, Some(&mut self.fric), 1.0, &mut tau[..n]);
-            // Only the load body's acceleration is needed (one row of P).
-            sys.measured_torque_at(ys, &tau[..n])
+            sys.sample_into(ts, ys, &mut self.fric)
         } else {
             f64::NAN
         };
