@@ -5,14 +5,17 @@
 //! build, one core: time per shift, and the solver work. The default solver
 //! (`integrate::Auto`: Dormand–Prince on the rigid reference, the IMEX pair
 //! on the compliant files), and beside it on the compliant files
-//! Dormand–Prince alone (`… dopri5`: the default before issue 13).
+//! Dormand–Prince alone (`… dopri5`: the default before issue 13); and
+//! every shift again on a prepared [`Simulator`] (`… prepared`: the model
+//! compiled and the clutch modes built once, what each run of a design after
+//! the first pays; the same outcome bit for bit).
 //!
 //! `cargo bench -p hmcvt-sim --bench shift`
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hmcvt_sim::integrate::Dopri5;
 use hmcvt_sim::{
-    OperatingCondition, Outcome, Shift, SimOptions, Transmission, simulate_with,
+    OperatingCondition, Outcome, Shift, SimOptions, Simulator, Transmission, simulate_with,
     simulate_with_solver,
 };
 use std::hint::black_box;
@@ -74,6 +77,18 @@ fn bench_one(c: &mut Criterion, model: &str, t: &Transmission) {
         );
         c.bench_function(&name, |b| {
             b.iter(|| simulate_with(black_box(t), black_box(&shift), black_box(&opt)).unwrap())
+        });
+        let mut sim = Simulator::new(t).expect("the transmission compiles");
+        let prepared = sim
+            .simulate(&shift, &opt)
+            .expect("the benchmark shift runs");
+        assert_eq!(
+            prepared,
+            simulate_with(t, &shift, &opt).expect("it runs"),
+            "a prepared simulator gives the same outcome"
+        );
+        c.bench_function(&format!("{name} prepared"), |b| {
+            b.iter(|| sim.simulate(black_box(&shift), black_box(&opt)).unwrap())
         });
         if t.compliances.is_empty() {
             continue;

@@ -11,12 +11,15 @@
 //! dopri5, imex, auto, rosw and `MODEL` one of reference, compliant,
 //! calibrated to run just those, e.g. under `valgrind --tool=callgrind`;
 //! a fifth argument sets rtol = atol, a sixth picks the shift by the start
-//! of its name, `F2` or `FH`... e.g. `0 imex calibrated - F2`; `-` keeps
-//! the tolerances).
+//! of its name, `F2` or `F(`... e.g. `0 imex calibrated - F2`; `-` keeps
+//! the tolerances). `… prepared K` (seventh and eighth argument, `auto`
+//! only) runs the shift `K` times more on one prepared [`Simulator`], for
+//! the per-shift instructions of a design's later runs:
+//! (count at `K` − count at `0`) / `K`.
 
 use hmcvt_sim::integrate::{Auto, Dopri5, Imex, Rosw, Solver};
 use hmcvt_sim::{
-    OperatingCondition, Outcome, Shift, SimOptions, Transmission, simulate_with_solver,
+    OperatingCondition, Outcome, Shift, SimOptions, Simulator, Transmission, simulate_with_solver,
 };
 use std::time::Instant;
 
@@ -145,6 +148,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             if want("auto") {
                 report("auto", run(&t, &shift, &opt, || Auto::new(tol), runs)?);
+            }
+            if args.get(6).is_some_and(|a| a == "prepared") {
+                let k: usize = args.get(7).and_then(|k| k.parse().ok()).unwrap_or(1);
+                let mut sim = Simulator::new(&t)?;
+                for _ in 0..k {
+                    std::hint::black_box(sim.simulate_with_solver(
+                        &shift,
+                        &opt,
+                        &mut Auto::new(tol),
+                    )?);
+                }
             }
             if want("rosw") {
                 report("rosw", run(&t, &shift, &opt, || Rosw::new(tol), runs)?);

@@ -181,7 +181,8 @@ pub fn simulate_continuous(
         condition: *c,
     };
     let mut solver = Auto::new(options.solver.tolerances());
-    let r = run::run(&model, &sc, options, &mut solver)?;
+    let mut modes = crate::mode::ModeCache::default();
+    let r = run::run(&model, &sc, options, &mut solver, &mut modes)?;
     Ok(ContinuousOutcome {
         shifts: changes
             .into_iter()

@@ -115,7 +115,9 @@ pub use error::{Result, SimError};
 pub use indices::ShiftIndices;
 pub use options::{Budget, SimOptions, SolverSettings};
 pub use run::{ModeChange, RunStats};
-pub use shift::{ClutchCommand, Outcome, Shift, simulate, simulate_with, simulate_with_solver};
+pub use shift::{
+    ClutchCommand, Outcome, Shift, Simulator, simulate, simulate_with, simulate_with_solver,
+};
 pub use steady::SteadyState;
 pub use trace::{Trace, TraceRow};
 pub use transmission::Transmission;

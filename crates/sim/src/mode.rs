@@ -386,23 +386,49 @@ impl Mode {
     }
 }
 
-/// Modes built so far in one run.
+/// Modes built so far, in one run or (held by a [`crate::Simulator`])
+/// in every run on the same model: a mode is a function of the model and
+/// its key alone, so a mode built once serves every later run bit for bit.
 #[derive(Debug, Default)]
 pub struct ModeCache {
     index: HashMap<ModeKey, usize>,
     modes: Vec<Mode>,
+    /// Per slot: asked for since [`ModeCache::begin_run`].
+    used: Vec<bool>,
+    /// How many slots are `used`.
+    n_used: usize,
 }
 
 impl ModeCache {
     /// The mode `key`, built on first use; returns its slot.
     pub fn get(&mut self, model: &Model, key: ModeKey) -> Result<usize> {
-        if let Some(&i) = self.index.get(&key) {
-            return Ok(i);
+        let slot = match self.index.get(&key) {
+            Some(&i) => i,
+            None => {
+                let m = Mode::new(model, key.clone())?;
+                self.modes.push(m);
+                self.used.push(false);
+                self.index.insert(key, self.modes.len() - 1);
+                self.modes.len() - 1
+            }
+        };
+        if !self.used[slot] {
+            self.used[slot] = true;
+            self.n_used += 1;
         }
-        let m = Mode::new(model, key.clone())?;
-        self.modes.push(m);
-        self.index.insert(key, self.modes.len() - 1);
-        Ok(self.modes.len() - 1)
+        Ok(slot)
+    }
+
+    /// Starts a run: no mode counts as used (they all stay built).
+    pub fn begin_run(&mut self) {
+        self.used.fill(false);
+        self.n_used = 0;
+    }
+
+    /// How many distinct modes the run since [`ModeCache::begin_run`] asked
+    /// for — the modes it would have built with a cache of its own.
+    pub fn used(&self) -> usize {
+        self.n_used
     }
 
     /// The mode in slot `i`.

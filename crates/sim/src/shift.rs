@@ -5,7 +5,7 @@ use crate::energy::EnergyBalance;
 use crate::error::{Result, SimError, finite};
 use crate::indices::{IndexSettings, ShiftIndices};
 use crate::integrate::{Auto, Solver};
-use crate::mode::Mode;
+use crate::mode::{Mode, ModeCache};
 use crate::model::Model;
 use crate::options::SimOptions;
 use crate::run::{self, ModeChange, RunStats, Scenario, SettleSpec, WindowSpec};
@@ -115,10 +115,53 @@ pub fn simulate_with_solver<S: Solver>(
     options: &SimOptions,
     solver: &mut S,
 ) -> Result<Outcome> {
-    let model = Model::new(transmission)?;
-    let (sc, e) = scenario(&model, shift, options)?;
-    let r = run::run(&model, &sc, options, solver)?;
-    Ok(Outcome {
+    Simulator::new(transmission)?.simulate_with_solver(shift, options, solver)
+}
+
+/// A transmission prepared for many shifts: its model compiled once and the
+/// clutch modes (constraint bases, accelerations per torque) kept from one
+/// shift to the next, so a design's runs, a calibration's evaluation or a
+/// benchmark pay for them once. Every outcome equals [`simulate_with`]'s
+/// bit for bit (a mode is a function of the model and its key alone, see
+/// [`crate::mode::ModeCache`]); `RunStats::modes` still counts the modes
+/// each shift used. Not shared between threads: one per worker.
+#[derive(Debug)]
+pub struct Simulator {
+    model: Model,
+    modes: ModeCache,
+}
+
+impl Simulator {
+    /// `transmission` compiled (the errors of [`simulate`]'s model checks).
+    pub fn new(transmission: &Transmission) -> Result<Self> {
+        Ok(Self {
+            model: Model::new(transmission)?,
+            modes: ModeCache::default(),
+        })
+    }
+
+    /// [`simulate_with`] on this transmission.
+    pub fn simulate(&mut self, shift: &Shift, options: &SimOptions) -> Result<Outcome> {
+        let mut solver = Auto::new(options.solver.tolerances());
+        self.simulate_with_solver(shift, options, &mut solver)
+    }
+
+    /// [`simulate_with_solver`] on this transmission.
+    pub fn simulate_with_solver<S: Solver>(
+        &mut self,
+        shift: &Shift,
+        options: &SimOptions,
+        solver: &mut S,
+    ) -> Result<Outcome> {
+        let model = &self.model;
+        let (sc, e) = scenario(model, shift, options)?;
+        let r = run::run(model, &sc, options, solver, &mut self.modes)?;
+        Ok(outcome(shift, e, &sc, r))
+    }
+}
+
+fn outcome(shift: &Shift, e: f64, sc: &Scenario, r: run::RunResult) -> Outcome {
+    Outcome {
         shift: format!("{} -> {}", shift.from, shift.to),
         e,
         indices: r.windows.into_iter().next().expect("one window"),
@@ -129,7 +172,7 @@ pub fn simulate_with_solver<S: Solver>(
         end_s: r.t_end,
         settled: r.settled,
         trace: r.trace,
-    })
+    }
 }
 
 /// The fixed speed ratio `ω_output/ω_HM` of `range`'s gearing, `None` when

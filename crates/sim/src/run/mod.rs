@@ -243,21 +243,27 @@ impl Stored {
     }
 }
 
-/// The run between phases: time, state, automaton, modes built, counters.
-struct RunState {
+/// The run between phases: time, state, automaton, the modes, counters.
+struct RunState<'c> {
     t: f64,
     y: Vec<f64>,
     a: Automaton,
-    cache: ModeCache,
+    cache: &'c mut ModeCache,
     stats: RunStats,
     changes: Vec<ModeChange>,
     /// Kinetic energy the lock-up projections took, J.
     lockup_loss: f64,
 }
 
-impl RunState {
-    /// At rest in the initial range's steady state.
-    fn start(model: &Model, sc: &Scenario, initial: &SteadyState) -> Self {
+impl<'c> RunState<'c> {
+    /// At rest in the initial range's steady state, the modes in `cache`.
+    fn start(
+        model: &Model,
+        sc: &Scenario,
+        initial: &SteadyState,
+        cache: &'c mut ModeCache,
+    ) -> Self {
+        cache.begin_run();
         let lay = Layout::of(model);
         let (n, nc) = (lay.n, lay.nc);
         let mut y = vec![0.0; lay.dim()];
@@ -290,7 +296,7 @@ impl RunState {
             t: sc.t0,
             y,
             a,
-            cache: ModeCache::default(),
+            cache,
             stats: RunStats::default(),
             changes: Vec::new(),
             lockup_loss: 0.0,
@@ -496,12 +502,14 @@ fn check_options(opt: &SimOptions) -> Result<()> {
 }
 
 /// Runs `sc` on `model` with `solver`: phase after phase until the horizon
-/// or settling (see the module docs).
+/// or settling (see the module docs). `cache` holds the modes of `model`
+/// (empty, or from earlier runs on the same model).
 pub(crate) fn run<S: Solver>(
     model: &Model,
     sc: &Scenario,
     opt: &SimOptions,
     solver: &mut S,
+    cache: &mut ModeCache,
 ) -> Result<RunResult> {
     let (w_set, t_load, p_max, q) = sc.condition.si()?;
     check_options(opt)?;
@@ -513,7 +521,7 @@ pub(crate) fn run<S: Solver>(
         t_load,
     };
     let schedule = Schedule::new(model, sc, p_max, q);
-    let mut st = RunState::start(model, sc, &initial);
+    let mut st = RunState::start(model, sc, &initial, cache);
     let stored = Stored::of(model, &st.y);
     let stable = sc.settle.as_ref().map(|s| s.stable_rad_s);
     let mut sampler = Sampler::new(model, &sc.windows, &schedule.profiles, opt, sc.t0, stable);
@@ -544,7 +552,7 @@ pub(crate) fn run<S: Solver>(
             break;
         }
     }
-    st.stats.modes = st.cache.len();
+    st.stats.modes = st.cache.used();
     let energy = st.energy(model, &stored);
     let (windows, trace) = sampler.finish();
     Ok(RunResult {

@@ -11,3 +11,4 @@ mod errors;
 mod hm_impact;
 mod kinematics;
 mod lockup;
+mod simulator;

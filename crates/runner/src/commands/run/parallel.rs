@@ -8,7 +8,7 @@
 
 use std::io::IsTerminal;
 
-use hmcvt_sim::{ClutchCommand, Outcome, Shift, SimOptions};
+use hmcvt_sim::{ClutchCommand, Outcome, Shift, SimOptions, Simulator};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
@@ -59,19 +59,28 @@ pub fn simulate_all(
     jobs: usize,
 ) -> anyhow::Result<Vec<Result<Outcome, String>>> {
     let bar = progress(plans.len() as u64, &loaded.design.name);
-    let one = |plan: &RunPlan| {
-        let r = hmcvt_sim::simulate_with(&loaded.transmission, &shift_of(loaded, plan), options)
-            .map_err(|e| e.to_string());
+    // Each worker prepares the transmission once (model and clutch modes,
+    // `hmcvt_sim::Simulator`) and runs its share of the plans on it: the
+    // outcomes are those of `simulate_with`, bit for bit.
+    let prepare = || Simulator::new(&loaded.transmission).map_err(|e| e.to_string());
+    let one = |sim: &mut Result<Simulator, String>, plan: &RunPlan| {
+        let r = match sim {
+            Ok(sim) => sim
+                .simulate(&shift_of(loaded, plan), options)
+                .map_err(|e| e.to_string()),
+            Err(e) => Err(e.clone()),
+        };
         bar.inc(1);
         r
     };
     // One job runs in the caller's thread (a calibration fans designs out
     // itself and must not start a pool per evaluation).
     let results = if jobs == 1 {
-        plans.iter().map(one).collect()
+        let mut sim = prepare();
+        plans.iter().map(|plan| one(&mut sim, plan)).collect()
     } else {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
-        pool.install(|| plans.par_iter().map(one).collect())
+        pool.install(|| plans.par_iter().map_init(prepare, one).collect())
     };
     bar.finish_and_clear();
     Ok(results)
