@@ -313,9 +313,9 @@ impl<'c> RunState<'c> {
         let lay = Layout::of(model);
         let n = lay.n;
         let before: Vec<usize> = self.a.locked.clone();
-        env.resolve(&mut self.cache, self.t, &self.y, &mut self.a, inputs)?;
+        env.resolve(self.cache, self.t, &self.y, &mut self.a, inputs)?;
         {
-            let sys = env.system(&self.cache, self.a.slot, &self.a, inputs);
+            let sys = env.system(self.cache, self.a.slot, &self.a, inputs);
             let f = sys.forces(self.t, &self.y, None);
             let eb = model.engine.body;
             let w_dot = self
@@ -532,7 +532,7 @@ pub(crate) fn run<S: Solver>(
         let t_mid = 0.5 * (st.t + t_next);
         let inputs = schedule.inputs(sc, t_mid);
         st.switch_mode(&env, &inputs)?;
-        let mut sys = env.system(&st.cache, st.a.slot, &st.a, &inputs);
+        let mut sys = env.system(st.cache, st.a.slot, &st.a, &inputs);
         watches(&mut sys, &st.a, t_mid, t_load);
         if first {
             first = false;
