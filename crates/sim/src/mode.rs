@@ -393,6 +393,9 @@ impl Mode {
 pub struct ModeCache {
     index: HashMap<ModeKey, usize>,
     modes: Vec<Mode>,
+    /// Per range: its rigid mode, the steady kinematics
+    /// ([`crate::steady`]), once built.
+    ranges: Vec<Option<Mode>>,
     /// Per slot: asked for since [`ModeCache::begin_run`].
     used: Vec<bool>,
     /// How many slots are `used`.
@@ -417,6 +420,26 @@ impl ModeCache {
             self.n_used += 1;
         }
         Ok(slot)
+    }
+
+    /// Builds the rigid mode of range `range` (the steady kinematics,
+    /// `steady::range_mode`) unless it is there.
+    pub(crate) fn ensure_range(&mut self, model: &Model, range: usize) -> Result<()> {
+        if self.ranges.len() <= range {
+            self.ranges.resize_with(range + 1, || None);
+        }
+        if self.ranges[range].is_none() {
+            self.ranges[range] = Some(crate::steady::range_mode(model, range)?);
+        }
+        Ok(())
+    }
+
+    /// The rigid mode of range `range`, built by
+    /// [`ModeCache::ensure_range`].
+    pub(crate) fn range(&self, range: usize) -> &Mode {
+        self.ranges[range]
+            .as_ref()
+            .expect("the range's mode is built first (ensure_range)")
     }
 
     /// Starts a run: no mode counts as used (they all stay built).

@@ -154,7 +154,7 @@ impl Simulator {
         solver: &mut S,
     ) -> Result<Outcome> {
         let model = &self.model;
-        let (sc, e) = scenario(model, shift, options)?;
+        let (sc, e) = scenario(model, shift, options, &mut self.modes)?;
         let r = run::run(model, &sc, options, solver, &mut self.modes)?;
         Ok(outcome(shift, e, &sc, r))
     }
@@ -230,7 +230,13 @@ pub(crate) fn index_settings(
     }
 }
 
-fn scenario(model: &Model, shift: &Shift, opt: &SimOptions) -> Result<(Scenario, f64)> {
+/// The run of `shift`, and its `e`; the ranges' rigid modes from `modes`.
+fn scenario(
+    model: &Model,
+    shift: &Shift,
+    opt: &SimOptions,
+    modes: &mut ModeCache,
+) -> Result<(Scenario, f64)> {
     let from = model.range(&shift.from)?;
     let to = model.range(&shift.to)?;
     let (rf, rt) = (&model.ranges[from], &model.ranges[to]);
@@ -287,13 +293,14 @@ fn scenario(model: &Model, shift: &Shift, opt: &SimOptions) -> Result<(Scenario,
     crate::domain::check_schedule(first, last)?;
     // The two ranges' modes, built once for the synchronous e, the steady
     // state and the gearing of index III.
-    let mf = steady::range_mode(model, from)?;
-    let mt = steady::range_mode(model, to)?;
+    modes.ensure_range(model, from)?;
+    modes.ensure_range(model, to)?;
+    let (mf, mt) = (modes.range(from), modes.range(to));
     let e = match shift.e {
         Some(e) => finite(|| "shift.e".into(), e)?,
-        None => steady::synchronous_e_in(model, (from, &mf), (to, &mt), &shift.condition)?,
+        None => steady::synchronous_e_in(model, (from, mf), (to, mt), &shift.condition)?,
     };
-    let stable = steady::compute_in(model, to, &mt, e, &shift.condition)?;
+    let stable = steady::compute_in(model, to, mt, e, &shift.condition)?;
     crate::domain::check_stable(
         &model.ranges[to].name,
         stable.speeds_rad_s[model.output],
@@ -301,7 +308,7 @@ fn scenario(model: &Model, shift: &Shift, opt: &SimOptions) -> Result<(Scenario,
     )?;
     let t0 = first - opt.lead_s;
     let t_max = last + opt.horizon_s;
-    let settings = index_settings(model, &mf, &mt, first, &stable, opt);
+    let settings = index_settings(model, mf, mt, first, &stable, opt);
     Ok((
         Scenario {
             initial_range: from,

@@ -513,7 +513,14 @@ pub(crate) fn run<S: Solver>(
 ) -> Result<RunResult> {
     let (w_set, t_load, p_max, q) = sc.condition.si()?;
     check_options(opt)?;
-    let initial = steady::compute(model, sc.initial_range, sc.e0, &sc.condition)?;
+    cache.ensure_range(model, sc.initial_range)?;
+    let initial = steady::compute_in(
+        model,
+        sc.initial_range,
+        cache.range(sc.initial_range),
+        sc.e0,
+        &sc.condition,
+    )?;
     let env = Env {
         model,
         sleeves: model.ranges[sc.initial_range].sleeves,
