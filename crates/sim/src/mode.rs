@@ -378,33 +378,77 @@ impl Mode {
     }
 }
 
-/// Modes built so far in one run.
+/// Modes built so far, in one run or (held by a [`crate::Simulator`])
+/// in every run on the same model: a mode is a function of the model and
+/// its key alone, so a mode built once serves every later run bit for bit.
 #[derive(Debug, Default)]
 pub struct ModeCache {
     index: HashMap<ModeKey, usize>,
     modes: Vec<Mode>,
+    /// Per range: its rigid mode, the steady kinematics
+    /// ([`crate::steady`]), once built.
+    ranges: Vec<Option<Mode>>,
+    /// Per slot: asked for since [`ModeCache::begin_run`].
+    used: Vec<bool>,
+    /// How many slots are `used`.
+    n_used: usize,
 }
 
 impl ModeCache {
     /// The mode `key`, built on first use; returns its slot.
     pub fn get(&mut self, model: &Model, key: ModeKey) -> Result<usize> {
-        if let Some(&i) = self.index.get(&key) {
-            return Ok(i);
+        let slot = match self.index.get(&key) {
+            Some(&i) => i,
+            None => {
+                let m = Mode::new(model, key.clone())?;
+                self.modes.push(m);
+                self.used.push(false);
+                self.index.insert(key, self.modes.len() - 1);
+                self.modes.len() - 1
+            }
+        };
+        if !self.used[slot] {
+            self.used[slot] = true;
+            self.n_used += 1;
         }
-        let m = Mode::new(model, key.clone())?;
-        self.modes.push(m);
-        self.index.insert(key, self.modes.len() - 1);
-        Ok(self.modes.len() - 1)
+        Ok(slot)
+    }
+
+    /// Builds the rigid mode of range `range` (the steady kinematics,
+    /// `steady::range_mode`) unless it is there.
+    pub(crate) fn ensure_range(&mut self, model: &Model, range: usize) -> Result<()> {
+        if self.ranges.len() <= range {
+            self.ranges.resize_with(range + 1, || None);
+        }
+        if self.ranges[range].is_none() {
+            self.ranges[range] = Some(crate::steady::range_mode(model, range)?);
+        }
+        Ok(())
+    }
+
+    /// The rigid mode of range `range`, built by
+    /// [`ModeCache::ensure_range`].
+    pub(crate) fn range(&self, range: usize) -> &Mode {
+        self.ranges[range]
+            .as_ref()
+            .expect("the range's mode is built first (ensure_range)")
+    }
+
+    /// Starts a run: no mode counts as used (they all stay built).
+    pub fn begin_run(&mut self) {
+        self.used.fill(false);
+        self.n_used = 0;
+    }
+
+    /// How many distinct modes the run since [`ModeCache::begin_run`] asked
+    /// for — the modes it would have built with a cache of its own.
+    pub fn used(&self) -> usize {
+        self.n_used
     }
 
     /// The mode in slot `i`.
     pub fn mode(&self, i: usize) -> &Mode {
         &self.modes[i]
-    }
-
-    /// How many distinct modes were built.
-    pub fn len(&self) -> usize {
-        self.modes.len()
     }
 }
 

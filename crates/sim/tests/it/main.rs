@@ -10,3 +10,4 @@ mod errors;
 mod hm_impact;
 mod kinematics;
 mod lockup;
+mod simulator;
