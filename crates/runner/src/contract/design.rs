@@ -10,7 +10,9 @@ use schemars::JsonSchema;
 use serde::Serialize;
 
 use crate::input::design::continuous::{ContinuousPublished, LoadedContinuous};
-use crate::input::design::{DesignNoise, FactorSpec, FixedCommand, IndexSpec, Loaded, ShiftSpec, SolverSpec};
+use crate::input::design::{
+    DesignNoise, FactorSpec, FixedCommand, IndexSpec, Loaded, ShiftSpec, SolverSpec,
+};
 
 /// The design of a report.
 #[derive(Debug, Clone, Serialize, JsonSchema)]
