@@ -3,16 +3,11 @@
 use comfy_table::{Cell, CellAlignment};
 
 use super::Style;
+use super::num;
 use crate::contract::analyze::{AnalyzeReport, IndexReport};
 use crate::contract::published::{Comparison, Status};
 use crate::input::published::Figure;
 use hmcvt_doe::Role;
-
-fn num(x: f64, d: usize) -> Cell {
-    // Negative zero from rounding prints as 0.
-    let x = if x == 0.0 { 0.0 } else { x };
-    Cell::new(format!("{x:.d$}")).set_alignment(CellAlignment::Right)
-}
 
 fn interval(iv: [f64; 2], d: usize) -> String {
     format!("[{:.d$}, {:.d$}]", iv[0] + 0.0, iv[1] + 0.0)

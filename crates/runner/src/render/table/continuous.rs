@@ -1,15 +1,11 @@
 //! The tables of a continuous run (the study's Figure 11), terminal or
 //! Markdown.
 
-use comfy_table::{Cell, CellAlignment};
+use comfy_table::Cell;
 
+use super::num;
 use crate::contract::continuous::ContinuousReport;
 use crate::render::table::Style;
-
-fn num(x: f64, d: usize) -> Cell {
-    let x = if x == 0.0 { 0.0 } else { x };
-    Cell::new(format!("{x:.d$}")).set_alignment(CellAlignment::Right)
-}
 
 /// The report as tables.
 pub fn render(r: &ContinuousReport, st: Style) -> String {

@@ -5,21 +5,11 @@ use crate::contract::indices::{IndexFigures, IndicesReport};
 use crate::contract::simulate::SimulateReport;
 use comfy_table::{Cell, CellAlignment};
 
+use super::{maybe, num};
 use crate::render::table::Style;
 
 fn right(s: String) -> Cell {
     Cell::new(s).set_alignment(CellAlignment::Right)
-}
-
-fn num(x: f64, d: usize) -> Cell {
-    // Negative zero from rounding prints as 0.
-    right(format!("{:.d$}", x + 0.0))
-}
-
-/// A figure, or "—" where the trace has none (no HM shaft column, no
-/// clutch columns): no value, not zero.
-fn maybe(x: Option<f64>, d: usize) -> Cell {
-    x.map_or_else(|| right("—".into()), |x| num(x, d))
 }
 
 fn at(t: Option<f64>) -> Cell {

@@ -13,7 +13,21 @@ pub mod run;
 pub mod sweep;
 pub mod taguchi;
 
-use comfy_table::{Table, presets};
+use comfy_table::{Cell, CellAlignment, Table, presets};
+
+/// A number with `d` decimals, right-aligned; negative zero prints as 0.
+fn num(x: f64, d: usize) -> Cell {
+    let x = if x == 0.0 { 0.0 } else { x };
+    Cell::new(format!("{x:.d$}")).set_alignment(CellAlignment::Right)
+}
+
+/// A number, or "—" where there is none (no value, not zero).
+fn maybe(x: Option<f64>, d: usize) -> Cell {
+    x.map_or_else(
+        || Cell::new("—").set_alignment(CellAlignment::Right),
+        |v| num(v, d),
+    )
+}
 
 /// How tables and headings are drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

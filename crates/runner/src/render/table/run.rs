@@ -1,23 +1,12 @@
 //! Text and Markdown rendering of a [`RunReport`].
 
-use comfy_table::{Cell, CellAlignment};
+use comfy_table::Cell;
 use hmcvt_doe::Goal;
 use serde_json::Value;
 
+use super::{maybe, num};
 use crate::contract::run::{Pair, RunReport};
 use crate::render::table::{self, Style};
-
-fn num(x: f64, d: usize) -> Cell {
-    let x = if x == 0.0 { 0.0 } else { x };
-    Cell::new(format!("{x:.d$}")).set_alignment(CellAlignment::Right)
-}
-
-fn opt(x: Option<f64>, d: usize) -> Cell {
-    x.map_or_else(
-        || Cell::new("—").set_alignment(CellAlignment::Right),
-        |v| num(v, d),
-    )
-}
 
 fn value(v: &Value, d: usize) -> Cell {
     match v {
@@ -120,8 +109,8 @@ pub fn render(r: &RunReport, st: Style) -> String {
             t.add_row(vec![
                 Cell::new(&ix.name),
                 num(ix.predicted, 4),
-                opt(ix.simulated, 4),
-                opt(ix.best_of_runs, 4),
+                maybe(ix.simulated, 4),
+                maybe(ix.best_of_runs, 4),
                 Cell::new(interval),
                 Cell::new(verdict),
             ]);
@@ -207,14 +196,14 @@ fn runs_table(r: &RunReport, st: Style) -> String {
                 .iter()
                 .find(|c| f.clutches.contains(&c.clutch))
                 .map(|c| c.time_s);
-            row.push(opt(t, 2));
+            row.push(maybe(t, 2));
         }
-        row.extend(run.responses.iter().map(|v| opt(*v, 4)));
+        row.extend(run.responses.iter().map(|v| maybe(*v, 4)));
         let f = run.figures.as_ref();
-        row.push(opt(f.and_then(|f| f.indices.shift_time_s), 3));
-        row.push(opt(f.map(|f| f.indices.min_output_speed_rpm), 1));
-        row.push(opt(f.map(|f| f.indices.max_output_torque_nm), 1));
-        row.push(opt(r.ranking.score[k], 1));
+        row.push(maybe(f.and_then(|f| f.indices.shift_time_s), 3));
+        row.push(maybe(f.map(|f| f.indices.min_output_speed_rpm), 1));
+        row.push(maybe(f.map(|f| f.indices.max_output_torque_nm), 1));
+        row.push(maybe(r.ranking.score[k], 1));
         row.push(Cell::new(match &run.error {
             Some(e) => {
                 failures.push(format!("run {} failed: {e}", run.run));

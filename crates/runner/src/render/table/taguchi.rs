@@ -6,13 +6,9 @@
 use comfy_table::{Cell, CellAlignment};
 
 use super::Style;
+use super::num;
 use crate::contract::analyze::{AnalyzeReport, IndexReport};
 use crate::contract::taguchi::{PredictionRef, ResponseTableRef, VerdictRef};
-
-fn num(x: f64, d: usize) -> Cell {
-    let x = if x == 0.0 { 0.0 } else { x };
-    Cell::new(format!("{x:.d$}")).set_alignment(CellAlignment::Right)
-}
 
 /// Everything of this module for one index, empty when there is nothing.
 pub fn index_extras(report: &AnalyzeReport, ix: &IndexReport, d: usize, st: Style) -> String {
