@@ -263,22 +263,16 @@ fn draw(
                 chart
                     .draw_series(LineSeries::new(pts, style))
                     .map_err(backend)?;
-            } else if series.points.len() == 1 {
-                chart
-                    .draw_series(
-                        series
-                            .points
-                            .iter()
-                            .map(|p| Circle::new(*p, 3, style.filled())),
-                    )
-                    .map_err(backend)?;
             } else {
-                chart
-                    .draw_series(LineSeries::new(series.points.iter().copied(), style))
-                    .map_err(backend)?;
-                // On a level axis each level's value is a point, as in a
-                // main-effects plot.
-                if matches!(kind, XAxis::Levels(_)) {
+                let lone = series.points.len() == 1;
+                if !lone {
+                    chart
+                        .draw_series(LineSeries::new(series.points.iter().copied(), style))
+                        .map_err(backend)?;
+                }
+                // A lone value is a point; so is each level's value on a
+                // level axis, as in a main-effects plot.
+                if lone || matches!(kind, XAxis::Levels(_)) {
                     chart
                         .draw_series(
                             series
