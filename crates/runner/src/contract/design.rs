@@ -9,6 +9,7 @@ use hmcvt_sim::{OperatingCondition, Stages};
 use schemars::JsonSchema;
 use serde::Serialize;
 
+use crate::contract::taguchi::InteractionRef;
 use crate::input::design::continuous::{ContinuousPublished, LoadedContinuous};
 use crate::input::design::{
     DesignNoise, FactorSpec, FixedCommand, IndexSpec, Loaded, ShiftSpec, SolverSpec,
@@ -33,8 +34,8 @@ pub struct DesignSummary {
     pub array: Option<String>,
     /// The factors; `column` is the array column each one took.
     pub factors: Vec<FactorSpec>,
-    /// Interactions analysed, with the columns that carry them (`A×B: 3, 4`).
-    pub interactions: Vec<String>,
+    /// Interactions analysed, with the columns that carry them.
+    pub interactions: Vec<InteractionRef>,
     /// Labels of blank columns.
     pub blank_columns: Vec<String>,
     /// Clutches commanded at the same time in every run.
@@ -75,14 +76,6 @@ impl From<&Loaded> for DesignSummary {
                 ..f.clone()
             })
             .collect();
-        let interactions = l
-            .interactions
-            .iter()
-            .map(|x| {
-                let cols: Vec<String> = x.columns.iter().map(|c| (c + 1).to_string()).collect();
-                format!("{}: {}", x.label, cols.join(", "))
-            })
-            .collect();
         Self {
             name: d.name.clone(),
             title: d.title.clone(),
@@ -95,7 +88,7 @@ impl From<&Loaded> for DesignSummary {
                 crate::input::design::Experiment::Runs(_) => None,
             },
             factors,
-            interactions,
+            interactions: l.interactions.iter().map(InteractionRef::from).collect(),
             blank_columns: d.blank_columns.clone(),
             fixed: d.fixed.clone(),
             first_command_s: d.first_command_s,

@@ -20,6 +20,16 @@ pub struct InteractionRef {
     pub columns: Vec<usize>,
 }
 
+impl From<&hmcvt_doe::Interaction> for InteractionRef {
+    fn from(x: &hmcvt_doe::Interaction) -> Self {
+        Self {
+            label: x.label.clone(),
+            factors: x.factors.clone(),
+            columns: x.columns.iter().map(|c| c + 1).collect(),
+        }
+    }
+}
+
 /// The two-way table of an interaction for one index: the data of its
 /// interaction plot.
 #[derive(Debug, Clone, Serialize, JsonSchema)]

@@ -23,14 +23,7 @@ fn assignment(req: &Request) -> Assignment {
 
 /// The interactions, 1-based.
 pub(crate) fn interactions(req: &Request) -> Vec<InteractionRef> {
-    req.interactions
-        .iter()
-        .map(|x| InteractionRef {
-            label: x.label.clone(),
-            factors: x.factors.clone(),
-            columns: x.columns.iter().map(|c| c + 1).collect(),
-        })
-        .collect()
+    req.interactions.iter().map(InteractionRef::from).collect()
 }
 
 /// The two-way tables of index `i`.

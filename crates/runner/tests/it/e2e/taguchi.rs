@@ -167,6 +167,8 @@ fn run_judges_the_confirmation_run_and_reports_interactions() {
     validate("run-report.json", &r);
     let a = &r["analysis"];
     assert_eq!(a["interactions"][0]["columns"], serde_json::json!([3, 4]));
+    // The report's design says the same, in the same type.
+    assert_eq!(r["design"]["interactions"], a["interactions"]);
     let rows = a["indices"][0]["anova"]["rows"].as_array().unwrap();
     let ab = rows.iter().find(|x| x["label"] == "A×B").unwrap();
     assert_eq!(
